@@ -1,0 +1,1 @@
+"""Classifiers, embeddings and the Latent Space Roadmap."""

@@ -1,0 +1,1 @@
+"""The `clothlab` command line: one module per command group, no logic of its own."""

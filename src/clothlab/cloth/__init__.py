@@ -1,0 +1,1 @@
+"""Cloth objects, materials, meshes, start configurations and state measurements."""

@@ -1,0 +1,228 @@
+"""Bring a cloth into a start configuration and let it settle, recording as it goes."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from clothlab.cloth.mesh import ClothMesh, rectangle_mesh
+from clothlab.cloth.start import (
+    StartCfg,
+    flat_on_table,
+    folded_on_table,
+    get_start,
+    held_vertices,
+    hold_targets,
+)
+from clothlab.platform.motion import interpolate, move_duration
+from clothlab.platform.recording import Recording
+from clothlab.platform.scene import SceneCfg
+from clothlab.platform.world import ClothWorld
+from clothlab.validate import require_positive
+
+
+@dataclass(frozen=True)
+class SettleCfg:
+    """When a cloth counts as settled, and what is recorded on the way."""
+
+    speed_tolerance_m_s: float = 0.03
+    """Settled when no vertex moves faster than this [m/s] ..."""
+    settled_for_s: float = 0.2
+    """... for this long [s]."""
+    max_settle_s: float = 6.0
+    """Give up waiting after this long in the settle stage [s] (end reason ``time-limit``)."""
+    sample_rate_hz: float = 100.0
+    """Rate of the scalar time series in the recording [Hz]."""
+    snapshot_rate_hz: float = 10.0
+    """Rate of the vertex-position snapshots in the recording [Hz]."""
+
+    def __post_init__(self) -> None:
+        require_positive("speed tolerance", self.speed_tolerance_m_s, "m/s")
+        require_positive("settled-for time", self.settled_for_s, "s")
+        require_positive("max settle time", self.max_settle_s, "s")
+        require_positive("sample rate", self.sample_rate_hz, "Hz")
+        require_positive("snapshot rate", self.snapshot_rate_hz, "Hz")
+
+
+@dataclass
+class SettleResult:
+    """The outcome of :func:`settle`."""
+
+    world: ClothWorld
+    """The world in its final state (anchors of ``pg1``/``pg2`` still hold)."""
+    end_reason: str
+    """``settled``, ``time-limit`` or a watchdog reason (``non-finite``, ``exploding``, ...)."""
+    recording: Recording
+    """Time series, events and snapshots of the run."""
+    held: tuple[int, ...]
+    """Vertices held at the end (pre-grasped configurations)."""
+
+    @property
+    def ok(self) -> bool:
+        """True when the cloth settled."""
+        return self.end_reason == "settled"
+
+
+class _Runner:
+    """Steps a world, samples it, and asks the watchdog, on one clock."""
+
+    def __init__(self, world: ClothWorld, cfg: SettleCfg, rec: Recording):
+        self.world, self.cfg, self.rec = world, cfg, rec
+        dt = world.clock.frame_dt_s
+        self.sample_every = max(1, round(1.0 / (cfg.sample_rate_hz * dt)))
+        self.check_every = max(1, round(world.cfg.watchdog.check_interval_s / dt))
+        self.snapshot_every = max(1, round(1.0 / (cfg.snapshot_rate_hz * dt)))
+        self.max_speed = np.inf
+        self.lowest_z = np.nan
+
+    def event(self, kind: str, **detail) -> None:
+        """Record an event at the current time."""
+        self.rec.add_event(self.world.time_s, kind, **detail)
+
+    def frame(self) -> str | None:
+        """Advance one frame; returns a watchdog reason or ``None``."""
+        w = self.world
+        w.step_frame()
+        if w.frame % self.check_every and w.frame % self.sample_every:
+            return None
+        q, v = w.positions(), w.velocities()
+        self.max_speed = float(np.sqrt(np.einsum("ij,ij->i", v, v).max()))
+        self.lowest_z = float(q[:, 2].min())
+        if w.frame % self.sample_every == 0:
+            self.rec.add_sample(
+                w.time_s,
+                kinetic_energy_J=w.kinetic_energy(v),
+                max_speed_m_s=self.max_speed,
+                lowest_z_m=self.lowest_z,
+            )
+        if w.frame % self.snapshot_every == 0:
+            self.rec.add_snapshot(w.time_s, q)
+        if w.frame % self.check_every == 0:
+            from clothlab.platform.watchdog import check_state
+
+            return check_state(q, v, w.time_s, w.cfg.watchdog, w.cfg.table)
+        return None
+
+    def move_anchor(self, name: str, goal: np.ndarray, speed: float) -> str | None:
+        """Carry anchor ``name`` to ``goal`` on a minimum-jerk path."""
+        w = self.world
+        start = w.anchors.targets(name)
+        duration = move_duration(start, goal, speed, min_s=0.3)
+        t0 = w.time_s
+        while w.time_s - t0 < duration - 1e-9:
+            w.move_anchor(
+                name, interpolate(start, goal, w.time_s + w.clock.frame_dt_s - t0, duration)
+            )
+            if reason := self.frame():
+                return reason
+        return None
+
+    def wait(self, seconds: float) -> str | None:
+        """Advance for ``seconds`` with anchors held."""
+        t_end = self.world.time_s + seconds
+        while self.world.time_s < t_end - 1e-9:
+            if reason := self.frame():
+                return reason
+        return None
+
+    def settle(self) -> str:
+        """Advance until settled (or a reason to stop)."""
+        w, cfg = self.world, self.cfg
+        t0, calm_since = w.time_s, None
+        while w.time_s - t0 < cfg.max_settle_s:
+            if reason := self.frame():
+                return reason
+            if w.frame % self.check_every:
+                continue
+            if self.max_speed < cfg.speed_tolerance_m_s:
+                calm_since = w.time_s if calm_since is None else calm_since
+                if w.time_s - calm_since >= cfg.settled_for_s:
+                    return "settled"
+            else:
+                calm_since = None
+        return "time-limit"
+
+
+def cloth_mesh(scene: SceneCfg) -> ClothMesh:
+    """The mesh of the scene's rectangular cloth at the scene's resolution."""
+    o = scene.cloth
+    return rectangle_mesh(o.length_m, o.width_m, scene.resolution.cells_along_length(o.length_m))
+
+
+def _crumple(run: _Runner, rng: np.random.Generator, cfg: StartCfg) -> str | None:
+    """Grasp a random vertex, lift it until the cloth hangs clear, carry it over the table, drop."""
+    w, table = run.world, run.world.cfg.table
+    grasp = int(rng.integers(w.particle_count))
+    w.anchor("crumple", [grasp])
+    run.event("grasp", vertex=grasp)
+    rest = w.mesh.rest_uv
+    hang = float(np.linalg.norm(rest - rest[grasp], axis=1).max())
+    jitter = rng.uniform(-cfg.placement_jitter_m, cfg.placement_jitter_m, size=2)
+    height = table.height_m + cfg.drop_clearance_m + cfg.drop_margin_m + 1.05 * hang
+    if reason := run.move_anchor("crumple", np.array([[*jitter, height]]), cfg.lift_speed_m_s):
+        return reason
+    clear = table.height_m + cfg.drop_clearance_m
+    for _ in range(20):  # swing out for up to 2 s while the lowest point is not yet clear
+        if reason := run.wait(0.1):
+            return reason
+        if run.lowest_z > clear:
+            break
+    run.event("release", lowest_z_m=run.lowest_z, clearance_m=run.lowest_z - table.height_m)
+    w.release("crumple")
+    return None
+
+
+def _pregrasp(run: _Runner, code: str, cfg: StartCfg) -> str | None:
+    """Lift the held vertices from the flat cloth to their hold positions in front of the table."""
+    w = run.world
+    vertices = held_vertices(code, w.mesh)
+    w.anchor("held", list(vertices))
+    run.event("grasp", vertices=list(vertices))
+    goal = hold_targets(code, w.mesh, w.cfg.table, cfg)
+    return run.move_anchor("held", goal, cfg.lift_speed_m_s)
+
+
+def settle(
+    scene: SceneCfg,
+    start: str,
+    seed: int = 0,
+    start_cfg: StartCfg | None = None,
+    settle_cfg: SettleCfg | None = None,
+    self_contact: bool | None = None,
+) -> SettleResult:
+    """Lay the scene's cloth out in a start configuration and let it settle.
+
+    Args:
+        scene: The scene (cloth object, table, resolution, device).
+        start: Start configuration code (``ft``, ``fd``, ``cr``, ``pg1``, ``pg2``).
+        seed: Seed of the trial's random generator.
+        start_cfg: Parameters of the start procedures.
+        settle_cfg: When the cloth counts as settled; what is recorded.
+        self_contact: Override cloth–cloth contact (default: what the configuration needs).
+    """
+    config = get_start(start)
+    start_cfg = start_cfg or StartCfg()
+    settle_cfg = settle_cfg or SettleCfg()
+    contact = config.self_contact if self_contact is None else self_contact
+    if contact != scene.solver.self_contact:
+        scene = dataclasses.replace(
+            scene, solver=dataclasses.replace(scene.solver, self_contact=contact)
+        )
+    rng = np.random.default_rng(seed)
+    mesh = cloth_mesh(scene)
+    lay = folded_on_table if start == "fd" else flat_on_table
+    world = ClothWorld(scene, mesh, lay(mesh, scene.table, rng, start_cfg))
+    rec = Recording()
+    run = _Runner(world, settle_cfg, rec)
+    run.event("start", start=start, seed=seed)
+    reason = None
+    if start == "cr":
+        reason = _crumple(run, rng, start_cfg)
+    elif start in ("pg1", "pg2"):
+        reason = _pregrasp(run, start, start_cfg)
+    reason = reason or run.settle()
+    run.event("end", reason=reason)
+    held = tuple(held_vertices(start, mesh))
+    return SettleResult(world=world, end_reason=reason, recording=rec, held=held)

@@ -1,0 +1,1 @@
+"""The simulated world: scene assembly, the Newton model, stepping, sensors, recording."""

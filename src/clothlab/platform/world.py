@@ -1,0 +1,255 @@
+"""The cloth world: a Newton model of floor, table and cloth, stepped by VBD on a fixed clock.
+
+This is the one place that owns physics state. Everything else (start configurations, robots,
+strategies, measurements) talks to it through this class: read positions and velocities, hold
+vertices with anchors, advance by frames.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from clothlab.cloth.mesh import ClothMesh
+from clothlab.errors import ConfigError
+from clothlab.platform.scene import SceneCfg
+from clothlab.platform.watchdog import check_state
+
+
+def _import_engines():
+    import newton
+    import warp as wp
+
+    wp.config.quiet = True
+    return wp, newton
+
+
+class ClothWorld:
+    """A simulated cloth on a table.
+
+    Args:
+        cfg: The scene.
+        mesh: The cloth mesh (its rest shape defines the material).
+        positions: ``(N, 3)`` initial world positions of the mesh vertices [m].
+        anchor_capacity: Most vertices that can be anchored at once.
+    """
+
+    def __init__(
+        self, cfg: SceneCfg, mesh: ClothMesh, positions: np.ndarray, anchor_capacity: int = 64
+    ):
+        positions = np.asarray(positions, dtype=np.float64)
+        if positions.shape != (mesh.vertex_count, 3):
+            raise ConfigError(
+                f"initial positions have shape {positions.shape}, expected ({mesh.vertex_count}, 3)"
+            )
+        self.cfg = cfg
+        self.mesh = mesh
+        self.clock = cfg.clock
+        self.time_s = 0.0
+        self.frame = 0
+        wp, newton = _import_engines()
+        self._wp = wp
+        self._newton = newton
+        self.device = cfg.device
+        self.model = self._build_model(positions)
+        self.state_0 = self.model.state()
+        self.state_1 = self.model.state()
+        self.control = self.model.control()
+        self.pipeline = newton.CollisionPipeline(self.model)
+        self.contacts = self.pipeline.contacts()
+        self.solver = self._build_solver()
+        from clothlab.platform.anchors import AnchorSlots
+
+        self.anchors = AnchorSlots(min(anchor_capacity, mesh.vertex_count), self.device)
+        self._flags = self.model.particle_flags.numpy().copy()
+        self._masses = self.model.particle_mass.numpy().astype(np.float64)
+        self._graph = None
+
+    # --- building -------------------------------------------------------------------------
+    def _build_model(self, positions: np.ndarray):
+        wp, newton = self._wp, self._newton
+        cfg, mat = self.cfg, self.cfg.resolved_material
+        b = newton.ModelBuilder(gravity=(0.0, 0.0, -cfg.gravity_m_s2))
+        ground = b.default_shape_cfg.copy()
+        ground.mu = cfg.ground_friction
+        ground.ke = cfg.solver.contact_stiffness_n_m
+        b.add_ground_plane(cfg=ground)
+        t = cfg.table
+        top = b.default_shape_cfg.copy()
+        top.mu = t.friction
+        top.ke = cfg.solver.contact_stiffness_n_m
+        hl, hw = t.half_extents_m
+        b.add_shape_box(
+            -1,
+            xform=wp.transform((0.0, 0.0, 0.5 * t.height_m), wp.quat_identity()),
+            hx=hl,
+            hy=hw,
+            hz=0.5 * t.height_m,
+            cfg=top,
+            label="table",
+        )
+        b.add_cloth_mesh(
+            pos=wp.vec3(0.0, 0.0, 0.0),
+            rot=wp.quat_identity(),
+            scale=1.0,
+            vel=wp.vec3(0.0, 0.0, 0.0),
+            vertices=[wp.vec3(u, v, 0.0) for u, v in self.mesh.rest_uv],
+            indices=self.mesh.faces.ravel().tolist(),
+            density=mat.areal_density_kg_m2,
+            tri_ke=mat.stretch_stiffness_n_m,
+            tri_ka=mat.area_stiffness_n_m,
+            tri_kd=mat.membrane_damping_s,
+            edge_ke=mat.bending_stiffness_n_m,
+            edge_kd=mat.bending_damping_s,
+            particle_radius=mat.thickness_m,
+            label="cloth",
+        )
+        self._place(b, positions)
+        b.color(include_bending=True)
+        model = b.finalize(device=self.device)
+        model.soft_contact_ke = cfg.solver.contact_stiffness_n_m
+        model.soft_contact_kd = cfg.solver.contact_damping
+        model.soft_contact_mu = mat.friction
+        return model
+
+    def _place(self, builder, positions: np.ndarray) -> None:
+        """Move the (flat-built) cloth vertices to their initial positions.
+
+        The cloth is added to the builder in its flat material shape, so the rest shape (triangle
+        poses, areas, masses, flat bending rest angles) comes from the material coordinates, and
+        only afterwards are the vertices placed where the start configuration wants them (a
+        folded cloth must not take its folded shape as its rest shape).
+        """
+        start = len(builder.particle_q) - self.mesh.vertex_count
+        for n, p in enumerate(positions):
+            builder.particle_q[start + n] = self._wp.vec3(*p)
+
+    def _build_solver(self):
+        s, r, mat = self.cfg.solver, self.cfg.resolution, self.cfg.resolved_material
+        kwargs = {"iterations": r.iterations}
+        if s.self_contact:
+            kwargs.update(
+                particle_enable_self_contact=True,
+                particle_self_contact_margin=mat.thickness_m,
+                particle_self_contact_gap=0.5 * mat.thickness_m,
+                particle_vertex_contact_buffer_size=s.self_contact_buffer_vertex,
+                particle_edge_contact_buffer_size=s.self_contact_buffer_edge,
+            )
+        return self._newton.solvers.SolverVBD(self.model, **kwargs)
+
+    # --- reading ----------------------------------------------------------------------------
+    @property
+    def particle_count(self) -> int:
+        """Number of cloth vertices."""
+        return self.mesh.vertex_count
+
+    @property
+    def masses(self) -> np.ndarray:
+        """``(N,)`` vertex masses [kg]."""
+        return self._masses
+
+    @property
+    def cloth_mass_kg(self) -> float:
+        """Total cloth mass [kg]."""
+        return float(self._masses.sum())
+
+    def positions(self) -> np.ndarray:
+        """``(N, 3)`` vertex positions [m] (a copy)."""
+        return self.state_0.particle_q.numpy().astype(np.float64)
+
+    def velocities(self) -> np.ndarray:
+        """``(N, 3)`` vertex velocities [m/s] (a copy)."""
+        return self.state_0.particle_qd.numpy().astype(np.float64)
+
+    def kinetic_energy(self, velocities: np.ndarray | None = None) -> float:
+        """Kinetic energy of the cloth [J]."""
+        v = self.velocities() if velocities is None else velocities
+        return float(0.5 * np.einsum("i,ij,ij->", self._masses, v, v))
+
+    def check(self) -> str | None:
+        """Ask the watchdog; returns the reason to stop or ``None``."""
+        return check_state(
+            self.positions(), self.velocities(), self.time_s, self.cfg.watchdog, self.cfg.table
+        )
+
+    # --- anchors ----------------------------------------------------------------------------
+    def anchor(self, name: str, vertices, targets: np.ndarray | None = None) -> None:
+        """Hold ``vertices`` kinematically, at their current positions or at ``targets``."""
+        vertices = np.asarray(vertices, dtype=np.int32).ravel()
+        if vertices.size == 0 or vertices.min() < 0 or vertices.max() >= self.particle_count:
+            raise ConfigError(
+                f"anchor {name!r}: vertex indices must lie in [0, {self.particle_count})"
+            )
+        if targets is None:
+            targets = self.positions()[vertices]
+        self.anchors.add(name, vertices, np.asarray(targets, dtype=np.float64).reshape(-1, 3))
+        self._flags[vertices] &= ~int(self._newton.ParticleFlags.ACTIVE)
+        self.model.particle_flags.assign(self._flags)
+
+    def move_anchor(self, name: str, targets: np.ndarray) -> None:
+        """Move anchor ``name`` to ``targets`` ``(k, 3)`` over the next frame."""
+        self.anchors.move(name, np.asarray(targets, dtype=np.float64).reshape(-1, 3))
+
+    def release(self, name: str) -> None:
+        """Let go of the vertices held by anchor ``name`` (they keep the anchor's velocity)."""
+        vertices = self.anchors.release(name)
+        self._flags[vertices] |= int(self._newton.ParticleFlags.ACTIVE)
+        self.model.particle_flags.assign(self._flags)
+
+    # --- stepping ---------------------------------------------------------------------------
+    def step_frame(self) -> None:
+        """Advance by one frame (:attr:`ClockCfg.frame_dt_s`); anchors reach their targets."""
+        if self.cfg.solver.graph_capture:
+            if self._graph is None:
+                self._graph = self._capture()
+            self._wp.capture_launch(self._graph)
+        else:
+            self._simulate_frame()
+        self.anchors.hold()
+        self.time_s += self.clock.frame_dt_s
+        self.frame += 1
+
+    def step_frames(self, n: int) -> None:
+        """Advance ``n`` frames with the anchors held where they are."""
+        for _ in range(n):
+            self.step_frame()
+
+    def _capture(self):
+        wp = self._wp
+        # Run one frame uncaptured first: it compiles kernels and allocates lazy buffers.
+        self._simulate_frame()
+        with wp.ScopedCapture(device=self.device) as capture:
+            self._simulate_frame()
+        return capture.graph
+
+    def _simulate_frame(self) -> None:
+        """Substeps of one frame. An even substep count keeps the state buffers in place."""
+        n = self.clock.substeps_per_frame
+        dt = self.clock.physics_dt_s
+        frame_dt = self.clock.frame_dt_s
+        s0, s1 = self.state_0, self.state_1
+        for k in range(n):
+            self.anchors.launch((k + 1) / n, frame_dt, s0, s1)
+            s0.clear_forces()
+            self.pipeline.collide(s0, self.contacts)
+            self.solver.step(s0, s1, self.control, self.contacts, dt)
+            s0, s1 = s1, s0
+        if n % 2 == 1:
+            # Keep state_0 as "current" at frame end without relying on Python-side swaps, which
+            # a captured graph cannot replay.
+            self._wp.copy(self.state_0.particle_q, s0.particle_q)
+            self._wp.copy(self.state_0.particle_qd, s0.particle_qd)
+
+
+def run_checked(world: ClothWorld, frames: int, every: int) -> str | None:
+    """Advance ``frames`` frames, asking the watchdog every ``every`` frames.
+
+    Returns:
+        The watchdog's reason if it stopped the run early, else ``None``.
+    """
+    for k in range(frames):
+        world.step_frame()
+        if (k + 1) % every == 0:
+            reason = world.check()
+            if reason is not None:
+                return reason
+    return None

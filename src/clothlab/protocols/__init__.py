@@ -1,0 +1,1 @@
+"""The benchmark tasks: phases, success rules, quality functions, strategies, score sheets."""

@@ -1,0 +1,1 @@
+"""Panda and TIAGo robots: specs, IK, dynamics, trajectories, grippers, controllers."""

@@ -1,0 +1,1 @@
+"""Textile taxonomy, material cards, pull/twist experiments and F/T datasets."""
