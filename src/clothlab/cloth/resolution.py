@@ -44,7 +44,7 @@ class ResolutionCfg:
 RESOLUTIONS: dict[str, ResolutionCfg] = {
     r.name: r
     for r in (
-        ResolutionCfg("coarse", 0.04, 24, 500.0, 10),
+        ResolutionCfg("coarse", 0.04, 24, 500.0, 5),
         ResolutionCfg("default", 0.02, 60, 1000.0, 10),
         ResolutionCfg("fine", 0.01, 240, 2000.0, 10),
     )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -13,12 +14,14 @@ from clothlab.cloth.start import (
     flat_on_table,
     folded_on_table,
     get_start,
+    hanging,
     held_vertices,
     hold_targets,
 )
 from clothlab.platform.motion import interpolate, move_duration
 from clothlab.platform.recording import Recording
 from clothlab.platform.scene import SceneCfg
+from clothlab.platform.watchdog import check_state
 from clothlab.platform.world import ClothWorld
 from clothlab.validate import require_positive
 
@@ -68,8 +71,8 @@ class SettleResult:
 class _Runner:
     """Steps a world, samples it, and asks the watchdog, on one clock."""
 
-    def __init__(self, world: ClothWorld, cfg: SettleCfg, rec: Recording):
-        self.world, self.cfg, self.rec = world, cfg, rec
+    def __init__(self, world: ClothWorld, cfg: SettleCfg, rec: Recording, progress=None):
+        self.world, self.cfg, self.rec, self.progress = world, cfg, rec, progress
         dt = world.clock.frame_dt_s
         self.sample_every = max(1, round(1.0 / (cfg.sample_rate_hz * dt)))
         self.check_every = max(1, round(world.cfg.watchdog.check_interval_s / dt))
@@ -100,8 +103,8 @@ class _Runner:
         if w.frame % self.snapshot_every == 0:
             self.rec.add_snapshot(w.time_s, q)
         if w.frame % self.check_every == 0:
-            from clothlab.platform.watchdog import check_state
-
+            if self.progress is not None:
+                self.progress(w.time_s)
             return check_state(q, v, w.time_s, w.cfg.watchdog, w.cfg.table)
         return None
 
@@ -151,35 +154,51 @@ def cloth_mesh(scene: SceneCfg) -> ClothMesh:
     return rectangle_mesh(o.length_m, o.width_m, scene.resolution.cells_along_length(o.length_m))
 
 
-def _crumple(run: _Runner, rng: np.random.Generator, cfg: StartCfg) -> str | None:
-    """Grasp a random vertex, lift it until the cloth hangs clear, carry it over the table, drop."""
-    w, table = run.world, run.world.cfg.table
-    grasp = int(rng.integers(w.particle_count))
-    w.anchor("crumple", [grasp])
-    run.event("grasp", vertex=grasp)
-    rest = w.mesh.rest_uv
-    hang = float(np.linalg.norm(rest - rest[grasp], axis=1).max())
-    jitter = rng.uniform(-cfg.placement_jitter_m, cfg.placement_jitter_m, size=2)
-    height = table.height_m + cfg.drop_clearance_m + cfg.drop_margin_m + 1.05 * hang
-    if reason := run.move_anchor("crumple", np.array([[*jitter, height]]), cfg.lift_speed_m_s):
-        return reason
+def _layout(
+    start: str, mesh: ClothMesh, scene: SceneCfg, rng: np.random.Generator, cfg: StartCfg
+) -> tuple[np.ndarray, tuple[int, ...]]:
+    """Initial positions of a start configuration and the vertices held at first."""
+    table, lay = scene.table, scene.resolved_material.thickness_m
+    if start == "ft":
+        return flat_on_table(mesh, table, rng, cfg), ()
+    if start == "fd":
+        return folded_on_table(mesh, table, rng, cfg), ()
+    if start == "cr":  # hang from a random vertex over the table, lowest point clear of it
+        grasp = (int(rng.integers(mesh.vertex_count)),)
+        yaw = rng.uniform(0.0, 2.0 * np.pi)
+        across = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        rest = mesh.rest_uv
+        reach = float(np.linalg.norm(rest - rest[grasp[0]], axis=1).max())
+        xy = rng.uniform(-cfg.placement_jitter_m, cfg.placement_jitter_m, size=2)
+        z = table.height_m + cfg.drop_clearance_m + cfg.drop_margin_m + reach
+        top = np.array([*xy, z])
+        away = np.array([-across[1], across[0], 0.0])
+        return hanging(mesh, grasp, top, across, away, 0.0, lay), grasp
+    held = held_vertices(start, mesh)
+    top = hold_targets(start, mesh, table, cfg).mean(axis=0)
+    layout = hanging(
+        mesh, held, top, np.array([1.0, 0.0, 0.0]), np.array([0.0, -1.0, 0.0]), 0.0, lay
+    )
+    return layout, held
+
+
+def _crumple(run: _Runner, grasp: tuple[int, ...], cfg: StartCfg) -> str | None:
+    """Let the cloth hang from the grasped vertex until it is clear of the table, then drop it."""
+    table = run.world.cfg.table
     clear = table.height_m + cfg.drop_clearance_m
-    for _ in range(20):  # swing out for up to 2 s while the lowest point is not yet clear
+    for _ in range(20):  # hang for at least 0.2 s, at most 2 s, until the lowest point is clear
         if reason := run.wait(0.1):
             return reason
-        if run.lowest_z > clear:
+        if run.lowest_z > clear and run.world.time_s >= 0.2 - 1e-9:
             break
     run.event("release", lowest_z_m=run.lowest_z, clearance_m=run.lowest_z - table.height_m)
-    w.release("crumple")
+    run.world.release("held")
     return None
 
 
 def _pregrasp(run: _Runner, code: str, cfg: StartCfg) -> str | None:
-    """Lift the held vertices from the flat cloth to their hold positions in front of the table."""
+    """Bring the held vertices to their hold positions (a short move from the hanging layout)."""
     w = run.world
-    vertices = held_vertices(code, w.mesh)
-    w.anchor("held", list(vertices))
-    run.event("grasp", vertices=list(vertices))
     goal = hold_targets(code, w.mesh, w.cfg.table, cfg)
     return run.move_anchor("held", goal, cfg.lift_speed_m_s)
 
@@ -191,6 +210,7 @@ def settle(
     start_cfg: StartCfg | None = None,
     settle_cfg: SettleCfg | None = None,
     self_contact: bool | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> SettleResult:
     """Lay the scene's cloth out in a start configuration and let it settle.
 
@@ -201,6 +221,7 @@ def settle(
         start_cfg: Parameters of the start procedures.
         settle_cfg: When the cloth counts as settled; what is recorded.
         self_contact: Override cloth–cloth contact (default: what the configuration needs).
+        progress: Called with the simulated time [s] every watchdog check (progress bars).
     """
     config = get_start(start)
     start_cfg = start_cfg or StartCfg()
@@ -212,17 +233,20 @@ def settle(
         )
     rng = np.random.default_rng(seed)
     mesh = cloth_mesh(scene)
-    lay = folded_on_table if start == "fd" else flat_on_table
-    world = ClothWorld(scene, mesh, lay(mesh, scene.table, rng, start_cfg))
+    positions, held = _layout(start, mesh, scene, rng, start_cfg)
+    world = ClothWorld(scene, mesh, positions)
     rec = Recording()
-    run = _Runner(world, settle_cfg, rec)
+    run = _Runner(world, settle_cfg, rec, progress)
     run.event("start", start=start, seed=seed)
+    if held:
+        world.anchor("held", list(held))
+        run.event("grasp", vertices=list(held))
     reason = None
     if start == "cr":
-        reason = _crumple(run, rng, start_cfg)
+        reason = _crumple(run, held, start_cfg)
     elif start in ("pg1", "pg2"):
         reason = _pregrasp(run, start, start_cfg)
     reason = reason or run.settle()
     run.event("end", reason=reason)
-    held = tuple(held_vertices(start, mesh))
-    return SettleResult(world=world, end_reason=reason, recording=rec, held=held)
+    held_at_end = tuple(held_vertices(start, mesh))
+    return SettleResult(world=world, end_reason=reason, recording=rec, held=held_at_end)

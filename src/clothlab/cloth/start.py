@@ -144,3 +144,48 @@ def hold_targets(code: str, mesh: ClothMesh, table: TableCfg, cfg: StartCfg) -> 
     rest = np.linalg.norm(mesh.rest_uv[vertices[0]] - mesh.rest_uv[vertices[1]])
     half = 0.5 * cfg.hold_spread * rest
     return np.array([[-half, y, z], [half, y, z]])
+
+
+def hanging(
+    mesh: ClothMesh,
+    held: tuple[int, ...],
+    top: np.ndarray,
+    across: np.ndarray,
+    away: np.ndarray,
+    floor_z: float,
+    lay: float,
+) -> np.ndarray:
+    """``(N, 3)`` positions of the cloth hanging in a vertical plane below its held vertices.
+
+    The material direction that points down is the one from the held vertices' centre towards the
+    cloth's centre of area (a body hung from a point has its centre of mass below it). Material
+    that would reach below ``floor_z + lay`` lies on the floor instead, continuing horizontally
+    along ``away``: an isometric layout, so the cloth starts unstretched.
+
+    Args:
+        mesh: The cloth mesh.
+        held: Vertices at the top (one, or two that define the top edge).
+        top: World position of the held vertices' centre [m].
+        across: Horizontal unit vector along which the material's across direction is laid.
+        away: Horizontal unit vector along which cloth reaching the floor is laid on it.
+        floor_z: Height of the floor [m].
+        lay: Height above the floor at which cloth lying on it is placed [m].
+    """
+    uv = mesh.rest_uv
+    anchor = uv[list(held)].mean(axis=0)
+    down = uv.mean(axis=0) - anchor
+    if len(held) == 2:  # perpendicular to the held edge, towards the cloth
+        edge = uv[held[1]] - uv[held[0]]
+        normal = np.array([-edge[1], edge[0]])
+        down = normal if normal @ down >= 0 else -normal
+    norm = np.linalg.norm(down)
+    down = down / norm if norm > 1e-9 else np.array([1.0, 0.0])
+    side = np.array([-down[1], down[0]])
+    a = (uv - anchor) @ down
+    b = (uv - anchor) @ side
+    across = np.asarray(across, dtype=float) / np.linalg.norm(across)
+    away = np.asarray(away, dtype=float) / np.linalg.norm(away)
+    drop = top[2] - (floor_z + lay)
+    z = top[2] - np.minimum(a, drop)
+    run = np.maximum(a - drop, 0.0)
+    return top + np.outer(b, across) + np.outer(run, away) + np.outer(z - top[2], [0.0, 0.0, 1.0])

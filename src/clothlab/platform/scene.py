@@ -30,6 +30,9 @@ class SolverCfg:
     """Cloth–shape contact stiffness, ``model.soft_contact_ke`` and shape ``ke`` [N/m]."""
     contact_damping: float = 1.0e-2
     """Cloth–shape contact damping, ``model.soft_contact_kd`` [s]."""
+    air_damping_per_s: float = 2.0
+    """Linear air drag on every vertex, force ``−c m v`` [1/s]: damps swinging cloth as air does
+    (a hanging towel stops swinging within seconds); 0 turns it off."""
     graph_capture: bool = True
     """Replay each frame as a captured graph (CPU and CUDA; 1.2–2× faster on the CPU)."""
 
@@ -38,6 +41,7 @@ class SolverCfg:
         require_range("self-contact edge buffer", self.self_contact_buffer_edge, 8, 2048)
         require_range("contact stiffness", self.contact_stiffness_n_m, 1.0, 1.0e8, "N/m")
         require_range("contact damping", self.contact_damping, 0.0, 1.0e3)
+        require_range("air damping", self.air_damping_per_s, 0.0, 100.0, "1/s")
 
 
 @dataclass(frozen=True)

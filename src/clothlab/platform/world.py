@@ -11,16 +11,10 @@ import numpy as np
 
 from clothlab.cloth.mesh import ClothMesh
 from clothlab.errors import ConfigError
+from clothlab.platform.engine import import_newton
+from clothlab.platform.kernels import air_drag
 from clothlab.platform.scene import SceneCfg
 from clothlab.platform.watchdog import check_state
-
-
-def _import_engines():
-    import newton
-    import warp as wp
-
-    wp.config.quiet = True
-    return wp, newton
 
 
 class ClothWorld:
@@ -46,7 +40,7 @@ class ClothWorld:
         self.clock = cfg.clock
         self.time_s = 0.0
         self.frame = 0
-        wp, newton = _import_engines()
+        wp, newton = import_newton()
         self._wp = wp
         self._newton = newton
         self.device = cfg.device
@@ -226,10 +220,19 @@ class ClothWorld:
         n = self.clock.substeps_per_frame
         dt = self.clock.physics_dt_s
         frame_dt = self.clock.frame_dt_s
+        damping = self.cfg.solver.air_damping_per_s
         s0, s1 = self.state_0, self.state_1
         for k in range(n):
             self.anchors.launch((k + 1) / n, frame_dt, s0, s1)
             s0.clear_forces()
+            if damping > 0.0:
+                self._wp.launch(
+                    air_drag,
+                    dim=self.particle_count,
+                    inputs=[s0.particle_qd, self.model.particle_mass, damping],
+                    outputs=[s0.particle_f],
+                    device=self.device,
+                )
             self.pipeline.collide(s0, self.contacts)
             self.solver.step(s0, s1, self.control, self.contacts, dt)
             s0, s1 = s1, s0

@@ -68,6 +68,7 @@ def tablecloth_errors(
     table_width_m: float,
     cloth_length_m: float,
     cloth_width_m: float,
+    rotation_baseline_m: float | None = None,
 ) -> TableclothErrors:
     """Task 1 errors by the paper's formulas.
 
@@ -80,6 +81,8 @@ def tablecloth_errors(
         table_width_m: Table width t_w [m].
         cloth_length_m: Tablecloth length c_l [m].
         cloth_width_m: Tablecloth width c_w [m].
+        rotation_baseline_m: Distance between the h1 and h3 stations [m]; ``None`` takes t_l,
+            the paper's formula exactly (stations at the corners).
 
     Raises:
         ConfigError: A drop is missing, ``None`` or negative, or the cloth is not larger than
@@ -87,8 +90,11 @@ def tablecloth_errors(
     """
     h1, h2, h3, h4, h5, h6 = _drops(h)
     _check_sizes(table_length_m, table_width_m, cloth_length_m, cloth_width_m)
+    base = table_length_m if rotation_baseline_m is None else rotation_baseline_m
+    if not 0.0 < base <= table_length_m:
+        raise ConfigError(f"rotation baseline must lie in (0, table length], got {base}")
     return TableclothErrors(
-        rotation=math.atan(abs(h3 - h1) / table_length_m) / (math.pi / 4),
+        rotation=math.atan(abs(h3 - h1) / base) / (math.pi / 4),
         length=abs(h6 - h4) / (cloth_length_m - table_length_m),
         width=abs(h2 - h5) / (cloth_width_m - table_width_m),
     )

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.cloth.measure.topview import _check_state
+from clothlab.errors import ConfigError
 from clothlab.platform.table import TableCfg
 from clothlab.validate import require_non_negative
 
@@ -68,12 +69,26 @@ class DropStation:
         return (-self.outward[1], self.outward[0])
 
 
-def drop_stations(table: TableCfg) -> tuple[DropStation, ...]:
-    """The six stations of a table, in h1 … h6 order (see the module docstring)."""
+def drop_stations(table: TableCfg, corner_inset_m: float = 0.0) -> tuple[DropStation, ...]:
+    """The six stations of a table, in h1 … h6 order (see the module docstring).
+
+    Args:
+        table: The table.
+        corner_inset_m: Move h1 and h3 this far along the front edge towards its middle [m]. At
+            the very corner a draped cloth hangs diagonally (the corner fold), so a drop measured
+            exactly there is longer than the skirt's; a small inset measures the skirt itself.
+    """
     hl, hw = table.half_extents_m
-    return tuple(
-        DropStation(name, (sx * hl, sy * hw), normal) for name, (sx, sy), normal in DROP_STATIONS
-    )
+    require_non_negative("corner inset", corner_inset_m, "m")
+    if corner_inset_m >= hl:
+        raise ConfigError(
+            f"corner inset {corner_inset_m} m must be less than half the table length"
+        )
+    out = []
+    for name, (sx, sy), normal in DROP_STATIONS:
+        x = sx * (hl - corner_inset_m) if name in ("h1", "h3") else sx * hl
+        out.append(DropStation(name, (x, sy * hw), normal))
+    return tuple(out)
 
 
 def _section(pos: np.ndarray, faces: np.ndarray, p: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -159,6 +174,7 @@ def drop_lengths(
     faces: np.ndarray,
     table: TableCfg,
     edge_tolerance_m: float = 0.03,
+    corner_inset_m: float = 0.0,
 ) -> dict[str, float | None]:
     """The six drop lengths h1 … h6 [m] (``None`` where the cloth does not hang over the edge).
 
@@ -167,8 +183,9 @@ def drop_lengths(
         faces: ``(F, 3)`` triangle vertex indices.
         table: The table the cloth lies on.
         edge_tolerance_m: See :func:`drop_length` [m].
+        corner_inset_m: See :func:`drop_stations` [m].
     """
     return {
         st.name: drop_length(positions, faces, st, table.height_m, edge_tolerance_m)
-        for st in drop_stations(table)
+        for st in drop_stations(table, corner_inset_m)
     }

@@ -1,9 +1,9 @@
 """Orthographic top view of a cloth state on the table: masks, visible area, table coverage.
 
 The view is what a camera far above the table sees. Each pixel shows the topmost surface by a
-painter's rule: cloth triangles below the table-top level are drawn first, then the table top
-(which hides them where it overlaps), then the cloth triangles at or above the level, in order of
-increasing centroid height.
+painter's rule: cloth triangles entirely below the table-top level are drawn first, then the table
+top (which hides them where it overlaps), then the cloth triangles at or above the level (any
+corner at it), in order of increasing centroid height.
 
 Pixels are point-sampled at their centres: a pixel belongs to a triangle when its centre lies in
 the triangle's projection (closed triangle). This keeps the masks free of the half-pixel dilation
@@ -36,7 +36,7 @@ class TopViewCfg:
     margin_m: float = 0.05
     """Border around the union of the table and cloth bounds [m]."""
     z_tolerance_m: float = 0.02
-    """A triangle is at or above the table top when its centroid z >= top height − this [m]."""
+    """A triangle is at or above the table top when its highest corner z >= top − this [m]."""
     max_pixels: int = 25_000_000
     """Largest image allowed, as a guard against exploded states [pixels]."""
     background_bgr: tuple[int, int, int] = (235, 235, 235)
@@ -264,7 +264,9 @@ def render_top_view(
     cz = pos[tri, 2].mean(axis=1)
     below = np.zeros(len(tri), dtype=bool)
     if table is not None:
-        below = cz < table.height_m - cfg.z_tolerance_m
+        # A triangle reaching the table-top level with any corner counts as at that level: a
+        # coarse triangle bending over a table edge covers the edge band of the top.
+        below = pos[tri, 2].max(axis=1) < table.height_m - cfg.z_tolerance_m
     order, ranks, table_rank = _draw_order(cz, below)
     xy = pos[tri, :2]
     tri_px = np.stack([(xy[..., 0] - x0) / mpp, (y0 - xy[..., 1]) / mpp], axis=-1)

@@ -1,0 +1,43 @@
+# clothlab — the README's two commands live here: `make demo` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.clothlab-installed
+OUT    ?= out/demo
+
+.PHONY: install demo test test-all bench lint format lock clean
+
+$(STAMP): requirements.lock pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps -e .
+	@touch $(STAMP)
+
+install: $(STAMP) ## create .venv and install the pinned dependencies and clothlab
+
+demo: install ## settle the big towel in every start configuration (CPU, coarse) and say where
+	$(BIN)/clothlab demo --out $(OUT)
+
+test: install ## the fast test suite (what CI runs)
+	$(BIN)/python -m pytest
+
+test-all: install ## everything but GPU tests, the slow ones included
+	$(BIN)/python -m pytest -m "not gpu"
+
+bench: install ## cloth throughput on this machine; results under benchmarks/results/
+	$(BIN)/python benchmarks/cloth_throughput.py
+
+lint: install
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks
+
+format: install
+	$(BIN)/ruff format src tests benchmarks
+	$(BIN)/ruff check --fix src tests benchmarks
+
+lock: install ## rewrite requirements.lock from the current .venv
+	$(BIN)/python -m pip freeze --exclude-editable | grep -v '^clothlab' > requirements.lock.new
+	mv requirements.lock.new requirements.lock
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .ruff_cache
