@@ -30,8 +30,10 @@ from clothlab.validate import require_positive
 class SettleCfg:
     """When a cloth counts as settled, and what is recorded on the way."""
 
-    speed_tolerance_m_s: float = 0.03
-    """Settled when no vertex moves faster than this [m/s] ..."""
+    rms_speed_tolerance_m_s: float = 0.01
+    """Settled when the mass-weighted rms speed of the cloth stays below this [m/s] ..."""
+    max_speed_tolerance_m_s: float = 0.10
+    """... no vertex moves faster than this (a few vertices pop in self-contact) [m/s] ..."""
     settled_for_s: float = 0.2
     """... for this long [s]."""
     max_settle_s: float = 6.0
@@ -42,7 +44,8 @@ class SettleCfg:
     """Rate of the vertex-position snapshots in the recording [Hz]."""
 
     def __post_init__(self) -> None:
-        require_positive("speed tolerance", self.speed_tolerance_m_s, "m/s")
+        require_positive("rms speed tolerance", self.rms_speed_tolerance_m_s, "m/s")
+        require_positive("max speed tolerance", self.max_speed_tolerance_m_s, "m/s")
         require_positive("settled-for time", self.settled_for_s, "s")
         require_positive("max settle time", self.max_settle_s, "s")
         require_positive("sample rate", self.sample_rate_hz, "Hz")
@@ -78,6 +81,7 @@ class _Runner:
         self.check_every = max(1, round(world.cfg.watchdog.check_interval_s / dt))
         self.snapshot_every = max(1, round(1.0 / (cfg.snapshot_rate_hz * dt)))
         self.max_speed = np.inf
+        self.rms_speed = np.inf
         self.lowest_z = np.nan
 
     def event(self, kind: str, **detail) -> None:
@@ -92,11 +96,13 @@ class _Runner:
             return None
         q, v = w.positions(), w.velocities()
         self.max_speed = float(np.sqrt(np.einsum("ij,ij->i", v, v).max()))
+        energy = w.kinetic_energy(v)
+        self.rms_speed = float(np.sqrt(2.0 * energy / w.cloth_mass_kg))
         self.lowest_z = float(q[:, 2].min())
         if w.frame % self.sample_every == 0:
             self.rec.add_sample(
                 w.time_s,
-                kinetic_energy_J=w.kinetic_energy(v),
+                kinetic_energy_J=energy,
                 max_speed_m_s=self.max_speed,
                 lowest_z_m=self.lowest_z,
             )
@@ -139,7 +145,8 @@ class _Runner:
                 return reason
             if w.frame % self.check_every:
                 continue
-            if self.max_speed < cfg.speed_tolerance_m_s:
+            calm = self.rms_speed < cfg.rms_speed_tolerance_m_s
+            if calm and self.max_speed < cfg.max_speed_tolerance_m_s:
                 calm_since = w.time_s if calm_since is None else calm_since
                 if w.time_s - calm_since >= cfg.settled_for_s:
                     return "settled"
