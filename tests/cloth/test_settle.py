@@ -68,7 +68,7 @@ def test_pregrasped_points_are_held_where_asked():
     q = r.world.positions()[list(r.held)]
     table = r.world.cfg.table
     np.testing.assert_allclose(q[:, 2], table.height_m + 0.5, atol=1e-6)
-    assert np.linalg.norm(q[0] - q[1]) == pytest.approx(0.95 * 0.5, abs=1e-6)
+    assert np.linalg.norm(q[0] - q[1]) == pytest.approx(0.5, abs=1e-6)
     assert r.world.positions()[:, 2].min() < q[0, 2] - 0.4  # the towel hangs below its corners
 
 

@@ -10,6 +10,8 @@ procedure, drives it there with kinematic anchors before the settle:
 - ``pg1`` pre-grasped at one point (a corner by default), held in the air in front of the table;
 - ``pg2`` pre-grasped at two points (the two corners of a short edge), held apart in front of it.
 
+The pre-grasps hold vertices with kinematic anchors until the robots take over.
+
 All randomness comes from the ``numpy.random.Generator`` passed in (seeded per trial).
 """
 
@@ -44,8 +46,9 @@ class StartCfg:
     """``pg1``/``pg2``: height of the held points above the table top [m]."""
     hold_front_offset_m: float = 0.15
     """``pg1``/``pg2``: distance of the held points in front of the table's front edge [m]."""
-    hold_spread: float = 0.95
-    """``pg2``: distance between the held points as a fraction of their rest distance [-]."""
+    hold_spread: float = 1.0
+    """``pg2``: distance between the held points as a fraction of their rest distance [-]; below
+    1 the held edge is pushed together, which the membrane resists (docs/forces.md)."""
     fold_gap_m: float = 0.008
     """``fd``: distance between folded layers [m] (a little more than the cloth thickness)."""
     lay_height_m: float = 0.01

@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from clothlab.errors import ConfigError
@@ -340,6 +339,8 @@ def save_png(view: TopView, path: str | Path) -> Path:
     Raises:
         OSError: OpenCV could not write the file.
     """
+    import cv2
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(path), view.image):

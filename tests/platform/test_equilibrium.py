@@ -1,0 +1,84 @@
+"""Converged hold forces: a held weight and equal and opposite tension (physical truths)."""
+
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import custom_object, get_object
+from clothlab.cloth.settle import cloth_mesh, settle
+from clothlab.cloth.start import StartCfg
+from clothlab.platform.equilibrium import EquilibriumSolver, coupling_graph, distance2_colours
+from clothlab.platform.scene import SceneCfg
+from clothlab.platform.world import ClothWorld
+
+
+def test_distance2_colouring_separates_neighbourhoods():
+    mesh = cloth_mesh(SceneCfg(cloth=get_object("towel-small")))
+    graph = coupling_graph(mesh.vertex_count, mesh.faces, np.zeros((0, 4), dtype=int))
+    for colour in distance2_colours(graph):
+        counts = np.asarray(graph[colour].sum(axis=0)).ravel()
+        assert counts.max() <= 1  # no vertex is a neighbour of two vertices of one colour
+
+
+@pytest.fixture(scope="module")
+def hung_towel():
+    scene = SceneCfg(cloth=get_object("towel-small"))
+    return settle(scene, "pg2", seed=0, start_cfg=StartCfg(hold_spread=1.0))
+
+
+def test_towel_hung_by_two_corners_each_corner_carries_half_its_weight(hung_towel):
+    w = hung_towel.world
+    left, right = hung_towel.held
+    eq = EquilibriumSolver(w).solve({"left": [left], "right": [right]})
+    weight = w.cloth_mass_kg * 9.81
+    assert eq.converged and eq.balance_error_N < 0.005 * weight
+    fl, fr = eq.forces_N["left"], eq.forces_N["right"]
+    assert fl[2] + fr[2] == pytest.approx(weight, rel=0.01)  # the held weight
+    assert fl[2] == pytest.approx(fr[2], rel=0.02)  # symmetric hold, symmetric share
+    assert fl[0] + fr[0] == pytest.approx(0.0, abs=0.01 * weight)  # horizontal pulls cancel
+    assert eq.displacement_max_m < 0.01  # the equilibrium is near the simulated state
+
+
+def test_raw_element_forces_of_the_vbd_state_are_not_a_sensor(hung_towel):
+    """Why the solve exists: at VBD's fixed point the held corners read far off the weight."""
+    w = hung_towel.world
+    solver = EquilibriumSolver(w)
+    g = np.array([0.0, 0.0, -9.81])
+    raw = -(solver.elastic_forces(w.positions()) + w.masses[:, None] * g)[list(hung_towel.held)]
+    assert raw[:, 2].sum() > 2.0 * w.cloth_mass_kg * 9.81
+
+
+def _strip_world(stretch_m: float):
+    scene = SceneCfg(cloth=custom_object(0.40, 0.17), gravity_m_s2=9.81)
+    mesh = cloth_mesh(scene)
+    pos = np.c_[mesh.rest_uv, np.full(mesh.vertex_count, 1.4)]  # in the air, clear of the table
+    world = ClothWorld(scene, mesh, pos)
+    u = mesh.rest_uv[:, 0]
+    ends = {
+        "passive": np.flatnonzero(u <= u.min() + 1e-9),
+        "active": np.flatnonzero(u >= u.max() - 1e-9),
+    }
+    for name, v in ends.items():
+        world.anchor(name, v)
+    start = world.anchors.targets("active")
+    for k in range(1, 101):  # pull the active end along +x over 0.2 s, then hold
+        world.move_anchor("active", start + np.array([stretch_m * k / 100, 0.0, 0.0]))
+        world.step_frame()
+    world.step_frames(100)
+    return world, ends
+
+
+@pytest.mark.parametrize("stretch_m", [0.005, 0.01, 0.02])
+def test_stretched_strip_reads_equal_and_opposite_tension_growing_with_stretch(stretch_m):
+    world, ends = _strip_world(stretch_m)
+    eq = EquilibriumSolver(world).solve(ends, support=False)
+    fa, fp = eq.forces_N["active"], eq.forces_N["passive"]
+    assert fa[0] > 0 and fp[0] < 0
+    assert fa[0] == pytest.approx(-fp[0], rel=0.01)
+    assert fa[2] + fp[2] == pytest.approx(world.cloth_mass_kg * 9.81, rel=0.02)
+    # linear membrane: tension = E₂ · width · strain, with the 2-D Young's modulus of Newton's
+    # StVK membrane E₂ = μ(3λ + 2μ)/(λ + μ) (μ = tri_ke, λ = tri_ka); the clamped ends stop the
+    # lateral contraction near them, which stiffens the strip by a few percent
+    mat = world.cfg.resolved_material
+    mu, lam = mat.stretch_stiffness_n_m, mat.area_stiffness_n_m
+    young_2d = mu * (3 * lam + 2 * mu) / (lam + mu)
+    assert fa[0] == pytest.approx(young_2d * 0.17 * stretch_m / 0.40, rel=0.10)
