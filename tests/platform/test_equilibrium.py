@@ -71,6 +71,7 @@ def _strip_world(stretch_m: float):
 def test_stretched_strip_reads_equal_and_opposite_tension_growing_with_stretch(stretch_m):
     world, ends = _strip_world(stretch_m)
     eq = EquilibriumSolver(world).solve(ends, support=False)
+    assert eq.converged
     fa, fp = eq.forces_N["active"], eq.forces_N["passive"]
     assert fa[0] > 0 and fp[0] < 0
     assert fa[0] == pytest.approx(-fp[0], rel=0.01)

@@ -12,7 +12,7 @@ from clothlab.errors import ClothlabError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    from clothlab.cli import cloth, demo, info
+    from clothlab.cli import cloth, demo, info, robots
 
     parser = argparse.ArgumentParser(
         prog="clothlab",
@@ -27,6 +27,7 @@ def build_parser() -> argparse.ArgumentParser:
     info.register(sub)
     cloth.register(sub)
     demo.register(sub)
+    robots.register(sub)
     return parser
 
 

@@ -67,9 +67,11 @@ def _elastic_forces(
 class EquilibriumCfg:
     """Settings of the equilibrium solve."""
 
-    iterations: int = 3
-    """Most Newton iterations [-]."""
-    balance_tolerance: float = 0.005
+    iterations: int = 16
+    """Most Newton iterations, rejected steps included [-]."""
+    max_step_m: float = 0.01
+    """Largest move of one vertex in one Newton step [m] (a trust region)."""
+    balance_tolerance: float = 0.01
     """Converged when the free vertices' residuals sum to less than this fraction of the cloth's
     weight (the force balance of the cloth then closes to that fraction) [-]."""
     fd_step_m: float = 1e-5
@@ -80,12 +82,15 @@ class EquilibriumCfg:
     stiffness, so it barely slows convergence."""
     support_distance_m: float = 1.5
     """A vertex within this many cloth thicknesses of the table top or floor is supported."""
+    friction_passes: int = 4
+    """Most stick/slide passes of the support friction (each re-solves the equilibrium) [-]."""
 
     def __post_init__(self) -> None:
         require_positive("equilibrium iterations", self.iterations)
         require_positive("balance tolerance", self.balance_tolerance)
         require_positive("finite-difference step", self.fd_step_m, "m")
         require_positive("proximal rate", self.proximal_rate_per_s, "1/s")
+        require_positive("max step", self.max_step_m, "m")
         require_positive("support distance", self.support_distance_m)
 
 
@@ -99,6 +104,8 @@ class Equilibrium:
     """Group name → total force the holder exerts on the cloth, world axes [N]."""
     torques_Nm: dict[str, np.ndarray]
     """Group name → torque of those forces about the group's centroid, world axes [N·m]."""
+    centroids_m: dict[str, np.ndarray]
+    """Group name → centroid of the group's vertices [m]."""
     balance_error_N: float
     """Norm of the residual forces summed over the free vertices [N]: by how much
     ``Σ reactions + M g − M a`` fails to close (the convergence certificate)."""
@@ -113,6 +120,16 @@ class Equilibrium:
     """Newton iterations used."""
     converged: bool
     """``balance_error_N <= balance_tolerance × weight_N``."""
+
+    def torque_about(self, group: str, point: np.ndarray) -> np.ndarray:
+        """Torque of group ``group``'s forces about ``point`` (world axes) [N·m]."""
+        lever = self.centroids_m[group] - np.asarray(point, dtype=float)
+        return self.torques_Nm[group] + np.cross(lever, self.forces_N[group])
+
+
+def _norm(r: np.ndarray, fixed: np.ndarray) -> float:
+    """Euclidean norm of the residual forces on the free degrees of freedom [N]."""
+    return float(np.linalg.norm(np.where(fixed, 0.0, r)))
 
 
 def coupling_graph(n: int, triangles: np.ndarray, bending_edges: np.ndarray):
@@ -168,6 +185,9 @@ class EquilibriumSolver:
         self._out = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
         g = np.array([0.0, 0.0, -world.cfg.gravity_m_s2])
         self._weight = world.masses[:, None] * g
+        self._last = None  # (fixed mask, equilibrium, simulated positions) of the last solve
+        self._lu = None
+        self._lu_damping = None
 
     def elastic_forces(self, positions: np.ndarray) -> np.ndarray:
         """``(N, 3)`` elastic (membrane + bending) forces on every vertex at ``positions`` [N]."""
@@ -225,6 +245,7 @@ class EquilibriumSolver:
         positions: np.ndarray | None = None,
         accelerations: np.ndarray | None = None,
         support: bool = True,
+        warm_start: bool = False,
     ) -> Equilibrium:
         """Converge the free vertices and return the reactions of the held groups.
 
@@ -233,52 +254,125 @@ class EquilibriumSolver:
             positions: ``(N, 3)`` start positions [m]; default the world's current state.
             accelerations: ``(N, 3)`` vertex accelerations to keep as inertia ``−m a`` [m/s²];
                 default zero (quasi-static).
-            support: Treat vertices on the table top or floor as a sticking ``support`` group.
+            support: Vertices on the table top or floor form a ``support`` group held by
+                Coulomb friction: they stick while their reaction stays inside the friction cone
+                and slide (free in the plane, pushed back by ``μ N``) where it would leave it.
+            warm_start: Start from the previous equilibrium, moved with the simulation since,
+                and reuse its factorised stiffness while that converges (a sensor sampling a
+                slowly moving cloth at 1 kHz needs one force evaluation per sample then).
         """
-        x = self.world.positions() if positions is None else np.array(positions, dtype=float)
+        x_sim = self.world.positions() if positions is None else np.array(positions, dtype=float)
         groups = {k: np.asarray(v, dtype=np.int64).ravel() for k, v in held.items()}
-        fixed = np.zeros(self._n, dtype=bool)
+        fixed = np.zeros((self._n, 3), dtype=bool)
         for v in groups.values():
             fixed[v] = True
-        if support and (sup := np.setdiff1d(self.supported(x), np.flatnonzero(fixed))).size:
+        sup = np.setdiff1d(self.supported(x_sim), np.flatnonzero(fixed[:, 0])) if support else []
+        if len(sup):
             groups["support"] = sup
             fixed[sup] = True
         external = self._weight.copy()
         if accelerations is not None:
             external -= self.world.masses[:, None] * accelerations
-        x0, free = x.copy(), np.repeat(~fixed, 3)
+        friction = np.zeros((self._n, 3))
+        reuse = warm_start and self._last is not None
+        for _ in range(self.cfg.friction_passes if len(sup) else 1):
+            x, r, it, balance = self._converge(x_sim, fixed, external + friction, reuse)
+            if not len(sup) or not self._slide(sup, r, fixed, friction):
+                break
+            reuse = False
+        self._last = (fixed.copy(), x, x_sim)
         weight = float(np.abs(self._weight[:, 2]).sum())
+        return self._result(x, x_sim, r, friction, groups, fixed, balance, weight, it)
+
+    def _converge(self, x_sim, fixed, external, reuse):
+        """Damped Newton (Levenberg–Marquardt) iterations on the free degrees of freedom.
+
+        A step is kept only if it lowers the free residual. A rejected step from a reused (stale)
+        factorisation is retried with a fresh stiffness; a rejected fresh step grows the damping
+        tenfold (towards small gradient steps). Steps are capped at
+        ``max_step_m`` per vertex, so a compressed, indefinite region cannot throw the solve far.
+        """
+        reuse = reuse and np.array_equal(self._last[0], fixed)
+        x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if reuse else x_sim
+        free, weight = ~fixed.ravel(), float(np.abs(self._weight[:, 2]).sum())
+        r = self.elastic_forces(x) + external
+        norm, damping, refactor = _norm(r, fixed), self.cfg.proximal_rate_per_s**2, not reuse
         for it in range(self.cfg.iterations + 1):
-            r = self.elastic_forces(x) + external
-            balance = float(np.linalg.norm(r[~fixed].sum(axis=0)))
+            balance = float(np.linalg.norm(np.where(fixed, 0.0, r).sum(axis=0)))
             if balance <= self.cfg.balance_tolerance * weight or it == self.cfg.iterations:
                 break
-            x = self._newton_step(x, r, free)
-        return self._result(x, x0, r, groups, fixed, balance, weight, it)
+            x_try = self._newton_step(x, r, free, refactor, damping)
+            r_try = self.elastic_forces(x_try) + external
+            if (norm_try := _norm(r_try, fixed)) < norm:
+                x, r, norm = x_try, r_try, norm_try
+                damping, refactor = max(damping / 3.0, self.cfg.proximal_rate_per_s**2), False
+            elif not refactor:  # a stale factorisation: refresh it before damping more
+                refactor = True
+            else:
+                damping, refactor = damping * 10.0, True
+        return x, r, it, balance
 
-    def _newton_step(self, x: np.ndarray, r: np.ndarray, free: np.ndarray) -> np.ndarray:
+    def _slide(self, sup, r, fixed, friction) -> bool:
+        """Update the supports' contact states; True if any changed (then re-solve).
+
+        Unilateral contact: a support that pulls the cloth down (negative normal reaction) lets
+        go. Coulomb friction: a sticking support whose reaction leaves the friction cone slides —
+        free in the table plane, pushed by ``μ N`` against the pull it resisted while it stuck;
+        ``N`` is refreshed from its normal reaction on every pass.
+        """
+        mu = float(
+            np.sqrt(self.world.cfg.resolved_material.friction * self.world.cfg.table.friction)
+        )
+        active = sup[fixed[sup, 2]]
+        normal = -r[active, 2]
+        lift = active[normal < 0.0]
+        fixed[lift], friction[lift] = False, 0.0
+        active, normal = active[normal >= 0.0], normal[normal >= 0.0]
+        sticking = fixed[active, 0]
+        tangent = -r[active, :2]
+        t_norm = np.linalg.norm(tangent, axis=1)
+        outside = sticking & (t_norm > mu * normal * (1.0 + 1e-6))
+        start = active[outside]
+        friction[start, :2] = tangent[outside] / t_norm[outside, None]  # unit, scaled below
+        fixed[start, :2] = False
+        sliding = ~fixed[active, 0]
+        unit = friction[active[sliding], :2]
+        unit = unit / np.maximum(np.linalg.norm(unit, axis=1), 1e-12)[:, None]
+        friction[active[sliding], :2] = (mu * normal[sliding])[:, None] * unit
+        return bool(outside.any() or lift.size)
+
+    def _newton_step(
+        self, x: np.ndarray, r: np.ndarray, free: np.ndarray, refactor: bool, damping: float
+    ) -> np.ndarray:
         from scipy import sparse
-        from scipy.sparse.linalg import spsolve
+        from scipy.sparse.linalg import splu
 
-        jac = self.stiffness(x)[free][:, free]
-        prox = np.repeat(self.world.masses, 3)[free] * self.cfg.proximal_rate_per_s**2
-        delta = spsolve((-jac + sparse.diags(prox)).tocsc(), r.ravel()[free])
+        if refactor or self._lu is None or self._lu_damping != damping:
+            jac = self.stiffness(x)[free][:, free]
+            mass = np.repeat(self.world.masses, 3)[free] * damping
+            self._lu, self._lu_damping = splu((-jac + sparse.diags(mass)).tocsc()), damping
+        delta = self._lu.solve(r.ravel()[free])
+        biggest = np.abs(delta).max(initial=0.0)
+        if biggest > self.cfg.max_step_m:
+            delta *= self.cfg.max_step_m / biggest
         step = x.ravel().copy()
         step[free] += delta
         return step.reshape(-1, 3)
 
-    def _result(self, x, x0, r, groups, fixed, balance, weight, it) -> Equilibrium:
-        forces, torques = {}, {}
+    def _result(self, x, x0, r, friction, groups, fixed, balance, weight, it) -> Equilibrium:
+        forces, torques, centroids = {}, {}, {}
         for name, v in groups.items():
-            f = -r[v]
+            f = -np.where(fixed[v], r[v], 0.0) + friction[v]  # reactions plus table friction
+            centroids[name] = x[v].mean(axis=0)
             forces[name] = f.sum(axis=0)
-            torques[name] = np.cross(x[v] - x[v].mean(axis=0), f).sum(axis=0)
+            torques[name] = np.cross(x[v] - centroids[name], f).sum(axis=0)
         return Equilibrium(
             positions=x,
             forces_N=forces,
             torques_Nm=torques,
+            centroids_m=centroids,
             balance_error_N=balance,
-            residual_max_N=float(np.abs(r[~fixed]).max(initial=0.0)),
+            residual_max_N=float(np.abs(np.where(fixed, 0.0, r)).max(initial=0.0)),
             weight_N=weight,
             displacement_max_m=float(np.abs(x - x0).max()),
             iterations=it,

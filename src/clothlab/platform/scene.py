@@ -68,6 +68,8 @@ class SceneCfg:
     """Magnitude of gravity, along −z [m/s²]."""
     ground_friction: float = 0.5
     """Friction of the floor [-]."""
+    team: str | None = None
+    """Robot team in the world (:data:`clothlab.robots.mjcf.TEAMS`), or ``None`` for none."""
 
     def __post_init__(self) -> None:
         if self.device.split(":")[0] not in DEVICES:
@@ -75,6 +77,10 @@ class SceneCfg:
         require_range("gravity", self.gravity_m_s2, 0.0, 100.0, "m/s²")
         require_range("ground friction", self.ground_friction, 0.0, 2.0)
         self.clock  # validates the rate pair  # noqa: B018
+        if self.team is not None:
+            from clothlab.robots.mjcf import get_team
+
+            get_team(self.team)
 
     @property
     def resolved_material(self) -> ClothMaterialCfg:

@@ -17,6 +17,25 @@ from clothlab.platform.scene import SceneCfg
 from clothlab.platform.watchdog import check_state
 
 
+def _quat_xyzw_to_matrix(q: np.ndarray) -> np.ndarray:
+    x, y, z, w = q / np.linalg.norm(q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def _free_safe_qd(qd: np.ndarray, model) -> np.ndarray:
+    """Joint velocities from differences; free joints (7 q, 6 qd) get zero velocity."""
+    n_qd = model.joint_dof_count
+    if n_qd == qd.size:
+        return qd
+    return np.zeros(n_qd)
+
+
 class ClothWorld:
     """A simulated cloth on a table.
 
@@ -57,6 +76,9 @@ class ClothWorld:
         self._flags = self.model.particle_flags.numpy().copy()
         self._masses = self.model.particle_mass.numpy().astype(np.float64)
         self._graph = None
+        self._joint_q = self.model.joint_q.numpy().copy()
+        self._joint_q_prev = self._joint_q.copy()
+        self._robots_dirty = bool(self.robots)
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
@@ -81,6 +103,13 @@ class ClothWorld:
             cfg=top,
             label="table",
         )
+        self.team_cfg = None
+        if cfg.team is not None:
+            from clothlab.platform.robot_bodies import add_team
+            from clothlab.robots.mjcf import get_team
+
+            self.team_cfg = get_team(cfg.team)
+            add_team(b, self.team_cfg, wp)
         b.add_cloth_mesh(
             pos=wp.vec3(0.0, 0.0, 0.0),
             rot=wp.quat_identity(),
@@ -103,6 +132,11 @@ class ClothWorld:
         model.soft_contact_ke = cfg.solver.contact_stiffness_n_m
         model.soft_contact_kd = cfg.solver.contact_damping
         model.soft_contact_mu = mat.friction
+        self.robots = {}
+        if self.team_cfg is not None:
+            from clothlab.platform.robot_bodies import member_bodies
+
+            self.robots = {m.prefix: m for m in member_bodies(model, self.team_cfg)}
         return model
 
     def _place(self, builder, positions: np.ndarray) -> None:
@@ -120,6 +154,8 @@ class ClothWorld:
     def _build_solver(self):
         s, r, mat = self.cfg.solver, self.cfg.resolution, self.cfg.resolved_material
         kwargs = {"iterations": r.iterations}
+        if self.cfg.team is not None:
+            kwargs["integrate_with_external_rigid_solver"] = True
         if s.self_contact:
             kwargs.update(
                 particle_enable_self_contact=True,
@@ -190,8 +226,63 @@ class ClothWorld:
         self.model.particle_flags.assign(self._flags)
 
     # --- stepping ---------------------------------------------------------------------------
+    # --- robots -----------------------------------------------------------------------------
+    def set_joint_positions(self, prefix: str, positions: dict[str, float]) -> None:
+        """Command joint positions of robot ``prefix`` (URDF joint names) for the next frame."""
+        from clothlab.platform.robot_bodies import check_joint_names
+
+        member = self._member(prefix)
+        check_joint_names(member, positions)
+        for name, value in positions.items():
+            self._joint_q[member.q_index[name]] = value
+        self._robots_dirty = True
+
+    def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
+        """Command the planar base pose of robot ``prefix`` relative to its mount [m, rad]."""
+        from clothlab.platform.robot_bodies import base_free_coordinates
+
+        member = self._member(prefix)
+        if member.base_q_start is None:
+            raise ConfigError(f"robot {prefix!r} has a fixed base")
+        s = member.base_q_start
+        self._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
+        self._robots_dirty = True
+
+    def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
+        """World position [m] and rotation matrix of link ``link`` of robot ``prefix``."""
+        member = self._member(prefix)
+        if link not in member.body_index:
+            raise ConfigError(f"{prefix}: no link {link!r}; links: {', '.join(member.body_index)}")
+        self._update_robots()
+        x = self.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
+        return x[:3], _quat_xyzw_to_matrix(x[3:])
+
+    def member(self, prefix: str):
+        """Index maps of robot ``prefix`` in the model (raises with the valid prefixes)."""
+        return self._member(prefix)
+
+    def _member(self, prefix: str):
+        if prefix not in self.robots:
+            raise ConfigError(
+                f"no robot {prefix!r} in the world; robots: {', '.join(self.robots) or 'none'}"
+            )
+        return self.robots[prefix]
+
+    def _update_robots(self) -> None:
+        """Pose the robot bodies from the commanded joints (forward kinematics), if changed."""
+        if not self._robots_dirty:
+            return
+        qd = (self._joint_q - self._joint_q_prev) / self.clock.frame_dt_s
+        self.model.joint_q.assign(self._joint_q.astype(np.float32))
+        self.model.joint_qd.assign(_free_safe_qd(qd, self.model).astype(np.float32))
+        for state in (self.state_0, self.state_1):
+            self._newton.eval_fk(self.model, self.model.joint_q, self.model.joint_qd, state)
+        self._joint_q_prev = self._joint_q.copy()
+        self._robots_dirty = False
+
     def step_frame(self) -> None:
         """Advance by one frame (:attr:`ClockCfg.frame_dt_s`); anchors reach their targets."""
+        self._update_robots()
         if self.cfg.solver.graph_capture:
             if self._graph is None:
                 self._graph = self._capture()

@@ -1,0 +1,115 @@
+"""An episode of a robot team handling cloth: move, grasp, hold, sense, record.
+
+The control loop, per frame of the cloth world's clock: sample the planned joint trajectories,
+pose the robots, move the held cloth with the hands, step the physics, then sense — converge the
+held cloth's equilibrium (warm-started, at ``solve_rate_hz``; the wrist sensors sample the last
+solution at their own rate in between), turn each hand's reaction into its wrist sensor reading,
+and let a hand slip if its hold exceeds the friction bound.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from clothlab.platform.equilibrium import EquilibriumSolver
+from clothlab.platform.hands import Hand
+from clothlab.platform.recording import Recording
+from clothlab.platform.sensors import SensorFT, SensorFTCfg, wrench_on_hand
+from clothlab.robots.motion import TeamMotion
+from clothlab.robots.registry import get_robot
+
+
+class Episode:
+    """A cloth world with a robot team, its hands, wrist sensors, motion planner and recording.
+
+    Args:
+        world: The cloth world (built with a team).
+        motion: The team's motion planner.
+        rng: The trial's random generator (sensor noise).
+        sensor: The wrist sensor model.
+    """
+
+    def __init__(
+        self,
+        world,
+        motion: TeamMotion,
+        rng: np.random.Generator,
+        sensor=None,
+        solve_rate_hz: float = 100.0,
+    ):
+        self.world, self.motion = world, motion
+        self.solve_every = max(1, round(1.0 / (solve_rate_hz * world.clock.frame_dt_s)))
+        self.hands = {p: Hand(world, p) for p in world.robots}
+        self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
+        self.equilibrium = EquilibriumSolver(world)
+        self.rec = Recording()
+        self.last_eq = None
+        for prefix in world.robots:
+            self._pose(prefix, motion.arm_q(prefix))
+
+    def event(self, kind: str, **detail) -> None:
+        """Record an event now."""
+        self.rec.add_event(self.world.time_s, kind, **detail)
+
+    def move(self, targets, frozen=()) -> None:
+        """Plan and execute a synchronised move of the targeted tool centre points."""
+        duration = self.motion.plan(targets, frozen)
+        self.event("move", members=sorted(targets), duration_s=duration)
+        t0 = self.world.time_s
+        while self.world.time_s - t0 < duration - 1e-9:
+            t = self.world.time_s - t0 + self.world.clock.frame_dt_s
+            for prefix, q in self.motion.sample(t).items():
+                self._pose(prefix, q)
+            self._frame()
+
+    def wait(self, seconds: float) -> None:
+        """Hold still for ``seconds``, sensing."""
+        t_end = self.world.time_s + seconds
+        while self.world.time_s < t_end - 1e-9:
+            self._frame()
+
+    def close(self, prefix: str) -> int:
+        """Close a gripper; returns how many cloth vertices it caught."""
+        n = self.hands[prefix].close()
+        self.event("close", member=prefix, captured=n)
+        return n
+
+    def open(self, prefix: str) -> None:
+        """Open a gripper."""
+        self.hands[prefix].open()
+        self.event("open", member=prefix)
+
+    def _pose(self, prefix: str, q: np.ndarray) -> None:
+        joints = get_robot(self.world.member(prefix).robot).arm_joints
+        self.world.set_joint_positions(prefix, dict(zip(joints, q, strict=True)))
+
+    def _frame(self) -> None:
+        for hand in self.hands.values():
+            hand.follow()
+        self.world.step_frame()
+        self._sense()
+
+    def _sense(self) -> None:
+        w = self.world
+        groups = {h.anchor_name: h.vertices for h in self.hands.values() if h.vertices.size}
+        changed = self.last_eq is None or set(groups) != set(self.last_eq.forces_N) - {"support"}
+        if groups and (changed or w.frame % self.solve_every == 0):
+            self.last_eq = self.equilibrium.solve(groups, warm_start=True)
+        elif not groups:
+            self.last_eq = None
+        eq = self.last_eq
+        samples = {}
+        for prefix, hand in self.hands.items():
+            p, r = hand.sensor_pose()
+            true = wrench_on_hand(eq, hand.anchor_name, p, r) if eq else np.zeros(6)
+            reading = [self.sensors[prefix].read(true) for _ in range(w.clock.ticks_per_frame)][-1]
+            samples[f"ft_{prefix}"] = reading
+            samples[f"ft_force_world_{prefix}"] = r @ reading[:3]
+            samples[f"true_force_world_{prefix}"] = r @ true[:3]
+            # only a converged reading may decide a slip (see docs/forces.md, limits)
+            held = eq is not None and eq.converged and hand.anchor_name in eq.forces_N
+            if held and hand.check_slip(eq.forces_N[hand.anchor_name]):
+                self.event("slip", member=prefix, bound_n=hand.bound_n)
+        samples["balance_error_N"] = eq.balance_error_N if eq else 0.0
+        samples["force_converged"] = bool(eq.converged) if eq else True
+        self.rec.add_sample(w.time_s, **samples)

@@ -1,0 +1,158 @@
+"""Robot demo scenarios in the cloth world (``clothlab robots demo``).
+
+``lift-towel``: the team grasps the small towel lying flat on the table by two corners (each robot
+the corner nearest its base), lifts it clear of the table and holds it still for 2 s. The summary
+gives the cloth's mass and, per arm, the mean wrist force in the world frame over the last second:
+their vertical parts must add up to the towel's weight.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from clothlab.errors import ClothlabError
+from clothlab.registry import lookup
+
+SCENARIOS = ("lift-towel",)
+
+
+@dataclass(frozen=True)
+class LiftTowelCfg:
+    """The lift-towel scenario."""
+
+    object_name: str = "towel-small"
+    """Cloth object (registry name)."""
+    approach_height_m: float = 0.08
+    """Pre-grasp height of the tool above a corner [m]."""
+    lift_height_m: float = 0.45
+    """How far the corners are lifted [m] (the small towel hangs 0.30 m below them)."""
+    hold_s: float = 2.0
+    """How long the towel is held still [s]."""
+    average_last_s: float = 1.0
+    """The summary averages the wrist forces over the last this-many seconds of the hold [s]."""
+
+
+def _build(team: str, preset: str, cfg: LiftTowelCfg, rng):
+    from clothlab.cloth.objects import get_object
+    from clothlab.cloth.resolution import get_resolution
+    from clothlab.cloth.settle import cloth_mesh
+    from clothlab.cloth.start import StartCfg, flat_on_table
+    from clothlab.platform.scene import SceneCfg
+    from clothlab.platform.world import ClothWorld
+    from clothlab.robots.episode import Episode
+    from clothlab.robots.ik import IKSolver
+    from clothlab.robots.mjcf import build_team_model
+    from clothlab.robots.motion import TeamMotion
+
+    scene = SceneCfg(
+        cloth=get_object(cfg.object_name), resolution=get_resolution(preset), team=team
+    )
+    mesh = cloth_mesh(scene)
+    lay = StartCfg(placement_jitter_m=0.0, yaw_jitter_rad=0.0, lay_height_m=0.004)
+    world = ClothWorld(scene, mesh, flat_on_table(mesh, scene.table, rng, lay))
+    world.step_frames(50)
+    model = build_team_model(team)
+    return Episode(world, TeamMotion(model, IKSolver(model)), rng), model
+
+
+def _corner_targets(ep, model) -> dict[str, np.ndarray]:
+    """Each member's corner: the towel corner nearest its base, distinct between members."""
+    q, corners = ep.world.positions(), ep.world.mesh.corners
+    taken, out = set(), {}
+    for prefix, member in ep.world.robots.items():
+        base = np.array(member.base_xyz_m[:2])
+        free = [
+            (np.linalg.norm(q[i, :2] - base), name)
+            for name, i in corners.items()
+            if name not in taken
+        ]
+        _, name = min(free)
+        taken.add(name)
+        out[prefix] = q[corners[name]]
+    return out
+
+
+def _pose(model, prefix: str, position: np.ndarray):
+    from clothlab.robots.motion import tool_down_pose
+
+    member = model.member(prefix)
+    if member.spec.name.startswith("panda"):
+        facing = 1.0 if member.cfg.base_yaw_rad == 0.0 else -1.0
+        return tool_down_pose(position, facing)
+    from clothlab.robots.ik import Pose
+
+    return Pose(tuple(float(v) for v in position), None)  # position only (TIAGo's hand)
+
+
+def lift_towel(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progress=None):
+    """Run lift-towel; returns ``(summary, episode)``."""
+    cfg = cfg or LiftTowelCfg()
+    rng = np.random.default_rng(seed)
+    wall0 = time.perf_counter()
+    ep, model = _build(team, preset, cfg, rng)
+    corners = _corner_targets(ep, model)
+    up = np.array([0.0, 0.0, 1.0])
+    stages = [
+        ("approach", {p: c + cfg.approach_height_m * up for p, c in corners.items()}),
+        ("reach", corners),
+    ]
+    frozen = [f"{p}/base" for p, m in model.members.items() if m.spec.base == "planar"]
+    for name, goal in stages:
+        ep.move({p: _pose(model, p, g) for p, g in goal.items()}, frozen)
+        _report(progress, name)
+    captured = {p: ep.close(p) for p in corners}
+    if not all(captured.values()):
+        raise ClothlabError(f"a gripper caught no cloth: {captured}")
+    ep.move({p: _pose(model, p, c + cfg.lift_height_m * up) for p, c in corners.items()}, frozen)
+    _report(progress, "lift")
+    ep.wait(cfg.hold_s)
+    _report(progress, "hold")
+    return _summary(ep, cfg, team, preset, seed, time.perf_counter() - wall0), ep
+
+
+def _report(progress, stage: str) -> None:
+    if progress is not None:
+        progress(stage)
+
+
+def _summary(ep, cfg: LiftTowelCfg, team, preset, seed, wall) -> dict[str, Any]:
+    rec = ep.rec.finish()
+    t = rec.series["time_s"]
+    last = t > t[-1] - cfg.average_last_s
+    w = ep.world
+    arms = {}
+    for p in w.robots:
+        arms[p] = {
+            "ft_force_world_mean_N": rec.series[f"ft_force_world_{p}"][last].mean(axis=0).tolist(),
+            "true_force_world_mean_N": rec.series[f"true_force_world_{p}"][last]
+            .mean(axis=0)
+            .tolist(),
+            "slips": ep.hands[p].slips,
+            "held_vertices": int(ep.hands[p].vertices.size),
+        }
+    vertical = sum(a["ft_force_world_mean_N"][2] for a in arms.values())
+    weight = w.cloth_mass_kg * w.cfg.gravity_m_s2
+    return {
+        "scenario": "lift-towel",
+        "team": team,
+        "preset": preset,
+        "seed": seed,
+        "cloth_mass_kg": w.cloth_mass_kg,
+        "cloth_weight_N": weight,
+        "arms": arms,
+        "vertical_force_sum_over_weight": -vertical / weight,
+        "lowest_point_above_table_m": float(w.positions()[:, 2].min() - w.cfg.table.height_m),
+        "force_solves_converged_fraction": float(rec.series["force_converged"][last].mean()),
+        "sim_time_s": w.time_s,
+        "wall_time_s": wall,
+        "real_time_factor": w.time_s / wall,
+    }
+
+
+def get_scenario(name: str):
+    """The runner of a scenario (registry lookup with the valid names in the error)."""
+    return lookup({"lift-towel": lift_towel}, name, "scenario")

@@ -1,0 +1,59 @@
+"""The pinch grasp: what it captures, its friction bound, and when a real load makes it slip."""
+
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import get_object
+from clothlab.cloth.settle import settle
+from clothlab.cloth.start import StartCfg
+from clothlab.errors import ConfigError
+from clothlab.platform.equilibrium import EquilibriumSolver
+from clothlab.platform.grasp import GraspCfg, captured, in_plane, slip_bound_n, slips
+from clothlab.platform.scene import SceneCfg
+from clothlab.robots.registry import get_robot
+
+TOOL_DOWN = np.diag([1.0, -1.0, -1.0])  # tool z pointing down, fingers closing along world y
+
+
+def test_capture_box_is_the_space_between_the_pads():
+    cfg = GraspCfg()
+    p = np.array([0.1, 0.2, 0.8])
+    pts = p + np.array(
+        [[0, 0, 0], [0.01, 0.011, 0.011], [0.02, 0, 0], [0, 0.02, 0], [0, 0, 0.02], [0, 0, -0.011]]
+    )
+    assert captured(pts, p, TOOL_DOWN, cfg).tolist() == [0, 1, 5]
+
+
+def test_bound_is_two_pads_times_friction_times_grip_force():
+    gripper = get_robot("panda").gripper
+    assert slip_bound_n(gripper, 20.0) == pytest.approx(2 * gripper.pad_friction * 20.0)
+    with pytest.raises(ConfigError, match="grip force"):
+        slip_bound_n(gripper, gripper.grip_force_max_n + 1)
+
+
+def test_only_the_in_plane_part_counts():
+    # tool y is the pad normal: a push along it is carried by the pads, not by friction
+    assert in_plane(np.array([0.0, 5.0, 0.0]), TOOL_DOWN) == pytest.approx(0.0)
+    assert in_plane(np.array([3.0, 0.0, 4.0]), TOOL_DOWN) == pytest.approx(5.0)
+
+
+@pytest.fixture(scope="module")
+def corner_loads():
+    """Converged hold forces of a towel hung by two corners (each carries half its weight)."""
+    r = settle(
+        SceneCfg(cloth=get_object("towel-small")), "pg2", start_cfg=StartCfg(hold_spread=1.0)
+    )
+    eq = EquilibriumSolver(r.world).solve({"a": [r.held[0]], "b": [r.held[1]]})
+    assert eq.converged
+    return eq.forces_N["a"], r.world.cloth_mass_kg * 9.81
+
+
+def test_a_pinch_weaker_than_its_load_slips_and_a_stronger_one_holds(corner_loads):
+    load, weight = corner_loads
+    gripper = get_robot("panda").gripper
+    share = in_plane(load, TOOL_DOWN)  # ≈ half the weight, plus the edge tension
+    assert share == pytest.approx(np.hypot(0.5 * weight, load[0]), rel=0.02)
+    grip_holds = 1.05 * share / (2 * gripper.pad_friction)
+    grip_slips = 0.95 * share / (2 * gripper.pad_friction)
+    assert not slips(load, TOOL_DOWN, slip_bound_n(gripper, grip_holds))
+    assert slips(load, TOOL_DOWN, slip_bound_n(gripper, grip_slips))
