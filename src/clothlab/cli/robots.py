@@ -31,7 +31,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "DIR/recording.h5 (wrist F/T of every arm at the control rate, events).",
     )
     demo.add_argument("--team", default="panda-pair", help="panda-pair (default) or tiago-pair")
-    demo.add_argument("--scenario", default="lift-towel", help="lift-towel")
+    demo.add_argument(
+        "--scenario", default="lift-towel", help="lift-towel (default) or stretch-strip"
+    )
     demo.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
     demo.add_argument("--seed", type=int, default=0, help="seed (sensor noise)")
     demo.add_argument("--out", required=True, metavar="DIR", help="output folder")
@@ -87,6 +89,8 @@ def run_demo(args: argparse.Namespace) -> int:
     """Validate, run a scenario, write summary.json and recording.h5."""
     from pathlib import Path
 
+    import numpy as np
+
     from clothlab.cloth.resolution import get_resolution
     from clothlab.errors import ConfigError
     from clothlab.robots.mjcf import get_team
@@ -112,10 +116,17 @@ def run_demo(args: argparse.Namespace) -> int:
     for prefix, arm in summary["arms"].items():
         f = ", ".join(f"{v:+.3f}" for v in arm["ft_force_world_mean_N"])
         print(f"{prefix}: mean wrist force (world) [{f}] N, slips {arm['slips']}")
-    print(
-        f"vertical sum / weight = {summary['vertical_force_sum_over_weight']:.3f} "
-        f"(towel {summary['cloth_mass_kg'] * 1000:.0f} g); real-time factor "
-        f"{summary['real_time_factor']:.3f}"
-    )
+    if "vertical_force_sum_over_weight" in summary:
+        ratio = summary["vertical_force_sum_over_weight"]
+        print(f"vertical sum / weight = {ratio:.3f} (cloth {summary['cloth_mass_kg'] * 1e3:.0f} g)")
+    if "pull_axis" in summary:
+        axis = np.asarray(summary["pull_axis"])
+        along = {
+            k: float(np.dot(a["ft_force_world_mean_N"], axis)) for k, a in summary["arms"].items()
+        }
+        print(
+            "force along the pull axis: " + ", ".join(f"{k} {v:+.3f} N" for k, v in along.items())
+        )
+    print(f"real-time factor {summary['real_time_factor']:.3f}")
     print(f"outputs: {out}/summary.json, recording.h5")
     return 0

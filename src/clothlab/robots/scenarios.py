@@ -4,6 +4,12 @@
 the corner nearest its base), lifts it clear of the table and holds it still for 2 s. The summary
 gives the cloth's mass and, per arm, the mean wrist force in the world frame over the last second:
 their vertical parts must add up to the towel's weight.
+
+``stretch-strip``: the two arms pinch the short ends of a 0.40 × 0.17 m strip lying on the table
+with flat pads spanning its width (as the textile experiment's flat grippers), lift it level,
+then the active (right) arm moves 0.02 m away along the strip and holds. The summary gives, per
+arm, the mean wrist force over the last second of the hold and the pull axis: the forces along
+it must be equal and opposite.
 """
 
 from __future__ import annotations
@@ -17,7 +23,7 @@ import numpy as np
 from clothlab.errors import ClothlabError
 from clothlab.registry import lookup
 
-SCENARIOS = ("lift-towel",)
+SCENARIOS = ("lift-towel", "stretch-strip")
 
 
 @dataclass(frozen=True)
@@ -36,7 +42,27 @@ class LiftTowelCfg:
     """The summary averages the wrist forces over the last this-many seconds of the hold [s]."""
 
 
-def _build(team: str, preset: str, cfg: LiftTowelCfg, rng):
+@dataclass(frozen=True)
+class StretchStripCfg:
+    """The stretch-strip scenario."""
+
+    length_m: float = 0.40
+    """Strip length, along the pull axis [m]."""
+    width_m: float = 0.17
+    """Strip width [m]."""
+    grasp_inset_m: float = 0.01
+    """The pads close this far in from each short end [m]."""
+    lift_height_m: float = 0.10
+    """How far the held strip is lifted off the table [m]."""
+    stretch_m: float = 0.02
+    """How far the active arm moves away [m]."""
+    hold_s: float = 1.5
+    """How long the stretch is held [s]."""
+    average_last_s: float = 1.0
+    """The summary averages over the last this-many seconds [s]."""
+
+
+def _build(team: str, preset: str, cfg, rng, cloth=None):
     from clothlab.cloth.objects import get_object
     from clothlab.cloth.resolution import get_resolution
     from clothlab.cloth.settle import cloth_mesh
@@ -48,9 +74,8 @@ def _build(team: str, preset: str, cfg: LiftTowelCfg, rng):
     from clothlab.robots.mjcf import build_team_model
     from clothlab.robots.motion import TeamMotion
 
-    scene = SceneCfg(
-        cloth=get_object(cfg.object_name), resolution=get_resolution(preset), team=team
-    )
+    cloth = cloth or get_object(cfg.object_name)
+    scene = SceneCfg(cloth=cloth, resolution=get_resolution(preset), team=team)
     mesh = cloth_mesh(scene)
     lay = StartCfg(placement_jitter_m=0.0, yaw_jitter_rad=0.0, lay_height_m=0.004)
     world = ClothWorld(scene, mesh, flat_on_table(mesh, scene.table, rng, lay))
@@ -153,6 +178,54 @@ def _summary(ep, cfg: LiftTowelCfg, team, preset, seed, wall) -> dict[str, Any]:
     }
 
 
+def _strip_pose(model, prefix: str, position: np.ndarray):
+    """Tool down, pads spanning the strip's width (tool x along world y)."""
+    from clothlab.robots.ik import Pose
+
+    facing = 1.0 if model.member(prefix).cfg.base_yaw_rad == 0.0 else -1.0
+    rot = np.array([[0.0, facing, 0.0], [facing, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    return Pose.from_matrix(tuple(float(v) for v in position), rot)
+
+
+def stretch_strip(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progress=None):
+    """Run stretch-strip; returns ``(summary, episode)``."""
+    from clothlab.cloth.objects import custom_object
+    from clothlab.platform.grasp import GraspCfg
+
+    cfg = cfg or StretchStripCfg()
+    rng = np.random.default_rng(seed)
+    wall0 = time.perf_counter()
+    ep, model = _build(team, preset, cfg, rng, cloth=custom_object(cfg.length_m, cfg.width_m))
+    if sorted(ep.world.robots) != ["left", "right"]:
+        raise ClothlabError("stretch-strip needs a team with members 'left' and 'right'")
+    flat = GraspCfg(pad_half_width_m=0.5 * cfg.width_m + 0.01, pad_half_length_m=0.012,
+                    capture_half_gap_m=0.012)  # fmt: skip
+    for hand in ep.hands.values():
+        hand.cfg = flat
+    z = float(ep.world.positions()[:, 2].mean())
+    ends = {"left": np.array([-0.5 * cfg.length_m + cfg.grasp_inset_m, 0.0, z]),
+            "right": np.array([0.5 * cfg.length_m - cfg.grasp_inset_m, 0.0, z])}  # fmt: skip
+    up, axis = np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])
+    ep.move({p: _strip_pose(model, p, e + 0.08 * up) for p, e in ends.items()})
+    ep.move({p: _strip_pose(model, p, e) for p, e in ends.items()})
+    _report(progress, "reach")
+    captured = {p: ep.close(p) for p in ends}
+    if not all(captured.values()):
+        raise ClothlabError(f"a gripper caught no cloth: {captured}")
+    lifted = {p: e + cfg.lift_height_m * up for p, e in ends.items()}
+    ep.move({p: _strip_pose(model, p, e) for p, e in lifted.items()})
+    ep.wait(0.5)
+    _report(progress, "lift")
+    ep.move({"right": _strip_pose(model, "right", lifted["right"] + cfg.stretch_m * axis)})
+    ep.wait(cfg.hold_s)
+    _report(progress, "stretch")
+    summary = _summary(ep, cfg, team, preset, seed, time.perf_counter() - wall0)
+    summary.update(scenario="stretch-strip", pull_axis=axis.tolist(), stretch_m=cfg.stretch_m,
+                   active_arm="right", captured_vertices=captured)  # fmt: skip
+    summary.pop("vertical_force_sum_over_weight")
+    return summary, ep
+
+
 def get_scenario(name: str):
     """The runner of a scenario (registry lookup with the valid names in the error)."""
-    return lookup({"lift-towel": lift_towel}, name, "scenario")
+    return lookup({"lift-towel": lift_towel, "stretch-strip": stretch_strip}, name, "scenario")
