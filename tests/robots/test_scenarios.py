@@ -22,5 +22,12 @@ def test_stretch_strip_tension_is_equal_and_opposite_and_grows_with_the_stretch(
             + s["arms"]["right"]["ft_force_world_mean_N"][2]
         )
         assert -vertical == pytest.approx(s["cloth_weight_N"], rel=0.10)
+        # the Panda's way: the force estimated back from the (noisy) joint torques agrees
+        for arm in s["arms"].values():
+            est, ft = (
+                np.asarray(arm["ee_force_estimate_world_mean_N"]),
+                np.asarray(arm["ft_force_world_mean_N"]),
+            )
+            assert np.abs(est - ft).max() < 0.01 * np.abs(ft).max() + 0.05
         along.append(left)
     assert along[0] < along[1] < along[2]

@@ -9,6 +9,8 @@ and let a hand slip if its hold exceeds the friction bound.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from clothlab.platform.equilibrium import EquilibriumSolver
@@ -17,6 +19,26 @@ from clothlab.platform.recording import Recording
 from clothlab.platform.sensors import SensorFT, SensorFTCfg, wrench_on_hand
 from clothlab.robots.motion import TeamMotion
 from clothlab.robots.registry import get_robot
+
+
+@dataclass(frozen=True)
+class JointTorqueCfg:
+    """Link-side joint torque sensors (the Panda's), the source of the end-effector estimate."""
+
+    noise_std_nm: float = 0.02
+    """White noise on each joint torque [N·m]."""
+
+
+def _fixed_base_dynamics(world) -> dict:
+    """Pinocchio models of the fixed-base members, placed at their mounts."""
+    from clothlab.robots.dynamics import RobotDynamics
+
+    out = {}
+    for prefix, m in world.robots.items():
+        spec = get_robot(m.robot)
+        if spec.base == "fixed":
+            out[prefix] = RobotDynamics(spec, base_pose=(m.base_xyz_m, m.base_yaw_rad))
+    return out
 
 
 class Episode:
@@ -36,6 +58,7 @@ class Episode:
         rng: np.random.Generator,
         sensor=None,
         solve_rate_hz: float = 100.0,
+        joint_torque: JointTorqueCfg | None = None,
     ):
         self.world, self.motion = world, motion
         self.solve_every = max(1, round(1.0 / (solve_rate_hz * world.clock.frame_dt_s)))
@@ -44,8 +67,13 @@ class Episode:
         self.equilibrium = EquilibriumSolver(world)
         self.rec = Recording()
         self.last_eq = None
+        self.joint_torque = joint_torque or JointTorqueCfg()
+        self._rng = rng
+        self.state: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self.dynamics = _fixed_base_dynamics(world)
         for prefix in world.robots:
-            self._pose(prefix, motion.arm_q(prefix))
+            q = motion.arm_q(prefix)
+            self._pose(prefix, (q, np.zeros_like(q), np.zeros_like(q)))
 
     def event(self, kind: str, **detail) -> None:
         """Record an event now."""
@@ -58,13 +86,15 @@ class Episode:
         t0 = self.world.time_s
         while self.world.time_s - t0 < duration - 1e-9:
             t = self.world.time_s - t0 + self.world.clock.frame_dt_s
-            for prefix, q in self.motion.sample(t).items():
-                self._pose(prefix, q)
+            for prefix, qva in self.motion.sample(t).items():
+                self._pose(prefix, qva)
             self._frame()
 
     def wait(self, seconds: float) -> None:
         """Hold still for ``seconds``, sensing."""
         t_end = self.world.time_s + seconds
+        for prefix, (q, _, _) in self.state.items():
+            self.state[prefix] = (q, np.zeros_like(q), np.zeros_like(q))
         while self.world.time_s < t_end - 1e-9:
             self._frame()
 
@@ -79,9 +109,26 @@ class Episode:
         self.hands[prefix].open()
         self.event("open", member=prefix)
 
-    def _pose(self, prefix: str, q: np.ndarray) -> None:
+    def _pose(self, prefix: str, qva: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+        self.state[prefix] = qva
         joints = get_robot(self.world.member(prefix).robot).arm_joints
-        self.world.set_joint_positions(prefix, dict(zip(joints, q, strict=True)))
+        self.world.set_joint_positions(prefix, dict(zip(joints, qva[0], strict=True)))
+
+    def _joint_torques(self, prefix: str, force: np.ndarray, torque: np.ndarray):
+        """Measured joint torques and the end-effector force estimated back from them.
+
+        The arm is position-controlled: its actuators produce what the commanded motion needs
+        (inverse dynamics) against the cloth's wrench on the hand, ``τ = RNEA(q, q̇, q̈) − Jᵀ w``;
+        the estimate inverts that as the paper's dressing baseline did,
+        ``F̂ = pinv(Jᵀ) (RNEA − τ_measured)`` at the F/T frame (world axes).
+        """
+        dyn, (q, qd, qdd) = self.dynamics[prefix], self.state[prefix]
+        frame = dyn.spec.ft_frame
+        jac = dyn.jacobian(q, frame)
+        tau = dyn.inverse_dynamics(q, qd, qdd) - jac.T @ np.r_[force, torque]
+        tau = tau + self._rng.normal(0.0, self.joint_torque.noise_std_nm, tau.shape)
+        estimate, _ = dyn.wrench_from_torques(q, dyn.external_torques(q, qd, qdd, tau), frame)
+        return tau, estimate
 
     def _frame(self) -> None:
         for hand in self.hands.values():
@@ -106,6 +153,10 @@ class Episode:
             samples[f"ft_{prefix}"] = reading
             samples[f"ft_force_world_{prefix}"] = r @ reading[:3]
             samples[f"true_force_world_{prefix}"] = r @ true[:3]
+            if prefix in self.dynamics:
+                tau, estimate = self._joint_torques(prefix, r @ true[:3], r @ true[3:])
+                samples[f"tau_{prefix}"] = tau
+                samples[f"ee_force_estimate_world_{prefix}"] = estimate
             # only a converged reading may decide a slip (see docs/forces.md, limits)
             held = eq is not None and eq.converged and hand.anchor_name in eq.forces_N
             if held and hand.check_slip(eq.forces_N[hand.anchor_name]):

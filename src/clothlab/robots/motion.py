@@ -61,9 +61,9 @@ class TeamMotion:
         self.qpos = result.q
         return max(t.duration_s for t in synced)
 
-    def sample(self, t: float) -> dict[str, np.ndarray]:
-        """Arm joint positions of the planned members ``t`` seconds into the segment."""
-        return {p: traj.sample(t)[0] for p, traj in self.segment.items()}
+    def sample(self, t: float) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Arm joint positions, velocities and accelerations ``t`` s into the segment."""
+        return {p: traj.sample(t) for p, traj in self.segment.items()}
 
 
 def tool_down_pose(position_m, facing_x: float) -> Pose:

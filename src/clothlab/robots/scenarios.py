@@ -153,6 +153,11 @@ def _summary(ep, cfg: LiftTowelCfg, team, preset, seed, wall) -> dict[str, Any]:
     for p in w.robots:
         arms[p] = {
             "ft_force_world_mean_N": rec.series[f"ft_force_world_{p}"][last].mean(axis=0).tolist(),
+            "ee_force_estimate_world_mean_N": (
+                rec.series[f"ee_force_estimate_world_{p}"][last].mean(axis=0).tolist()
+                if f"ee_force_estimate_world_{p}" in rec.series
+                else None
+            ),
             "true_force_world_mean_N": rec.series[f"true_force_world_{p}"][last]
             .mean(axis=0)
             .tolist(),
