@@ -49,16 +49,22 @@ class TeamMotion:
                 f"keyframe unreachable for {', '.join(result.unreachable) or 'the team'}: "
                 f"position errors {result.position_error_m}, stop reason {result.stop_reason}"
             )
-        trajectories = {}
+        trajectories, qpos = {}, result.q.copy()
         for prefix in targets:
             spec = self.team.member(prefix).spec
             start, goal = self.ik.arm_q(self.qpos, prefix), self.ik.arm_q(result.q, prefix)
+            # IK may end on a joint limit; plans keep a small margin inside it (≤ 1 mrad / mm)
+            margin = self.cfg.position_margin_rad
+            lo = np.asarray(spec.limits.position_min) + margin
+            hi = np.asarray(spec.limits.position_max) - margin
+            goal = np.clip(goal, lo, hi)
+            qpos[list(self.team.member(prefix).arm_qpos)] = goal
             trajectories[prefix] = plan_trajectory(
                 spec.limits, np.stack([start, goal]), self.cfg, spec.arm_joints
             )
         synced = synchronize(list(trajectories.values()))
         self.segment = dict(zip(trajectories, synced, strict=True))
-        self.qpos = result.q
+        self.qpos = qpos
         return max(t.duration_s for t in synced)
 
     def sample(self, t: float) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
