@@ -58,8 +58,34 @@ def add_team(builder, team: TeamCfg, wp) -> list[tuple[int, int, int, int]]:
             collapse_fixed_joints=False,
         )
         _relabel(builder, m, b0, j0)
+        if not spec.gripper.finger_joints:
+            _hand_ignores_cloth(builder, m, spec.ft_frame, b0, j0)
         ranges.append((b0, builder.body_count, j0, builder.joint_count))
     return ranges
+
+
+def _hand_ignores_cloth(builder, member: MemberCfg, ft_link: str, b0: int, j0: int) -> None:
+    """Let a hand without finger joints (TIAGo's locked Hey5) pass through cloth.
+
+    Its collision stand-in is a solid box around the grasp frame, which would push the cloth
+    away before the pinch model could close on it; a parallel gripper's open fingers straddle
+    the cloth instead. The bodies from the F/T link outwards stop colliding with particles.
+    """
+    import newton
+
+    labels = builder.body_label
+    root = labels.index(f"{member.prefix}/{ft_link}", b0)
+    hand, grew = {root}, True
+    while grew:
+        grew = False
+        for j in range(j0, builder.joint_count):
+            if builder.joint_parent[j] in hand and builder.joint_child[j] not in hand:
+                hand.add(builder.joint_child[j])
+                grew = True
+    off = ~int(newton.ShapeFlags.COLLIDE_PARTICLES)
+    for i, body in enumerate(builder.shape_body):
+        if body in hand:
+            builder.shape_flags[i] = int(builder.shape_flags[i]) & off
 
 
 def _relabel(builder, member: MemberCfg, b0: int, j0: int) -> None:
