@@ -1,0 +1,70 @@
+"""Robots in the Newton cloth world: the same kinematics as MuJoCo, and who collides with cloth."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import get_object
+from clothlab.cloth.settle import cloth_mesh
+from clothlab.errors import ConfigError
+from clothlab.platform.scene import SceneCfg
+from clothlab.platform.world import ClothWorld
+from clothlab.robots.mjcf import build_team_model
+
+
+def _world(team: str) -> ClothWorld:
+    scene = SceneCfg(cloth=get_object("towel-small"), team=team)
+    mesh = cloth_mesh(scene)
+    return ClothWorld(scene, mesh, np.c_[mesh.rest_uv, np.full(mesh.vertex_count, 0.75)])
+
+
+@pytest.fixture(scope="module")
+def pandas():
+    return _world("panda-pair")
+
+
+def test_newton_tool_poses_equal_mujoco_team_model(pandas):
+    team = build_team_model("panda-pair")
+    rng = np.random.default_rng(4)
+    data = team.data
+    for _ in range(3):
+        data.qpos[:] = team.home_qpos()
+        for prefix, member in team.members.items():
+            lo, hi = (
+                np.array(member.spec.limits.position_min),
+                np.array(member.spec.limits.position_max),
+            )
+            q = rng.uniform(lo, hi)
+            data.qpos[list(member.arm_qpos)] = q
+            pandas.set_joint_positions(prefix, dict(zip(member.spec.arm_joints, q, strict=True)))
+        mujoco.mj_forward(team.model, data)
+        for prefix, member in team.members.items():
+            p, _ = pandas.body_pose(prefix, member.spec.ee_frame)
+            np.testing.assert_allclose(
+                p, data.site_xpos[team.model.site(member.ee_site).id], atol=1e-5
+            )
+
+
+def test_unknown_robot_joint_or_link_is_refused(pandas):
+    with pytest.raises(ConfigError, match="panda_joint1"):
+        pandas.set_joint_positions("left", {"elbow": 0.0})
+    with pytest.raises(ConfigError, match="robots: left, right"):
+        pandas.body_pose("middle", "panda_hand")
+
+
+def test_tiago_hand_passes_through_cloth_but_its_arm_does_not():
+    import newton
+
+    w = _world("tiago-pair")
+    flags = w.model.shape_flags.numpy()
+    bodies = w.model.shape_body.numpy()
+    member = w.member("left")
+    collide = int(newton.ShapeFlags.COLLIDE_PARTICLES)
+
+    def collides(link):
+        shapes = np.flatnonzero(bodies == member.body_index[link])
+        return [bool(flags[s] & collide) for s in shapes]
+
+    assert collides("arm_3_link") and all(collides("arm_3_link"))
+    hand = [link for link in member.body_index if link.startswith("hand_")]
+    assert hand and not any(any(collides(link)) for link in hand)
