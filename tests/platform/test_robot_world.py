@@ -68,3 +68,16 @@ def test_tiago_hand_passes_through_cloth_but_its_arm_does_not():
     assert collides("arm_3_link") and all(collides("arm_3_link"))
     hand = [link for link in member.body_index if link.startswith("hand_")]
     assert hand and not any(any(collides(link)) for link in hand)
+
+
+def test_body_velocities_follow_the_commands_and_stop_with_them(pandas):
+    joints = [f"panda_joint{i}" for i in range(1, 8)]
+    home = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    pandas.set_joint_positions("left", dict(zip(joints, home, strict=True)))
+    pandas.step_frame()
+    pandas.set_joint_positions("left", dict(zip(joints, home + 0.002, strict=True)))
+    pandas.step_frame()
+    hand = pandas.member("left").body_index["panda_hand"]
+    assert np.abs(pandas.state_0.body_qd.numpy()[hand]).max() > 1e-3  # moving
+    pandas.step_frame()  # no new command: the arm stands still
+    assert np.abs(pandas.state_0.body_qd.numpy()[hand]).max() < 1e-9

@@ -79,6 +79,8 @@ class ClothWorld:
         self._joint_q = self.model.joint_q.numpy().copy()
         self._joint_q_prev = self._joint_q.copy()
         self._robots_dirty = bool(self.robots)
+        self._robots_moving = False
+        self._commanded = False
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
@@ -225,7 +227,6 @@ class ClothWorld:
         self._flags[vertices] |= int(self._newton.ParticleFlags.ACTIVE)
         self.model.particle_flags.assign(self._flags)
 
-    # --- stepping ---------------------------------------------------------------------------
     # --- robots -----------------------------------------------------------------------------
     def set_joint_positions(self, prefix: str, positions: dict[str, float]) -> None:
         """Command joint positions of robot ``prefix`` (URDF joint names) for the next frame."""
@@ -235,7 +236,7 @@ class ClothWorld:
         check_joint_names(member, positions)
         for name, value in positions.items():
             self._joint_q[member.q_index[name]] = value
-        self._robots_dirty = True
+        self._robots_dirty = self._commanded = True
 
     def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
         """Command the planar base pose of robot ``prefix`` relative to its mount [m, rad]."""
@@ -246,7 +247,7 @@ class ClothWorld:
             raise ConfigError(f"robot {prefix!r} has a fixed base")
         s = member.base_q_start
         self._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
-        self._robots_dirty = True
+        self._robots_dirty = self._commanded = True
 
     def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
         """World position [m] and rotation matrix of link ``link`` of robot ``prefix``."""
@@ -269,10 +270,14 @@ class ClothWorld:
         return self.robots[prefix]
 
     def _update_robots(self) -> None:
-        """Pose the robot bodies from the commanded joints (forward kinematics), if changed."""
+        """Pose the robot bodies from the commanded joints (forward kinematics), if changed.
+
+        Joint velocities are the change since the last update over one frame.
+        """
         if not self._robots_dirty:
             return
         qd = (self._joint_q - self._joint_q_prev) / self.clock.frame_dt_s
+        self._robots_moving = bool(np.any(qd != 0.0))
         self.model.joint_q.assign(self._joint_q.astype(np.float32))
         self.model.joint_qd.assign(_free_safe_qd(qd, self.model).astype(np.float32))
         for state in (self.state_0, self.state_1):
@@ -282,7 +287,10 @@ class ClothWorld:
 
     def step_frame(self) -> None:
         """Advance by one frame (:attr:`ClockCfg.frame_dt_s`); anchors reach their targets."""
+        if self._robots_moving and not self._commanded:
+            self._robots_dirty = True  # no new command: the robots stopped, zero velocity
         self._update_robots()
+        self._commanded = False
         if self.cfg.solver.graph_capture:
             if self._graph is None:
                 self._graph = self._capture()
