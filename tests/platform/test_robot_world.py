@@ -81,3 +81,13 @@ def test_body_velocities_follow_the_commands_and_stop_with_them(pandas):
     assert np.abs(pandas.state_0.body_qd.numpy()[hand]).max() > 1e-3  # moving
     pandas.step_frame()  # no new command: the arm stands still
     assert np.abs(pandas.state_0.body_qd.numpy()[hand]).max() < 1e-9
+
+
+def test_tiago_base_pose_moves_the_whole_robot():
+    w = _world("tiago-pair")
+    before, _ = w.body_pose("left", "arm_1_link")
+    w.set_base_pose("left", 0.1, 0.0, 0.0)  # 0.1 m forward: the mount faces +y
+    after, _ = w.body_pose("left", "arm_1_link")
+    np.testing.assert_allclose(after - before, [0.0, 0.1, 0.0], atol=1e-5)
+    with pytest.raises(ConfigError, match="fixed base"):
+        _world("panda-pair").set_base_pose("left", 0.0, 0.0, 0.0)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,7 +30,6 @@ class ClothMesh:
     faces: np.ndarray
     corner_indices: tuple[int, ...] = ()
     grid_shape: tuple[int, int] | None = None
-    named: dict[str, int] = field(default_factory=dict)
 
     @property
     def vertex_count(self) -> int:
@@ -48,11 +47,6 @@ class ClothMesh:
     def corners(self) -> dict[str, int]:
         """Corner name → vertex index."""
         return dict(zip(CORNER_NAMES, self.corner_indices, strict=True))
-
-    def nearest_vertex(self, u: float, v: float) -> int:
-        """Index of the vertex whose rest position is nearest to ``(u, v)`` [m]."""
-        d = np.linalg.norm(self.rest_uv - np.array([u, v]), axis=1)
-        return int(np.argmin(d))
 
     def edges(self) -> np.ndarray:
         """``(E, 2)`` unique undirected edges, smaller index first."""

@@ -101,7 +101,6 @@ def member_bodies(model, team: TeamCfg) -> list[MemberBodies]:
     q_start = model.joint_q_start.numpy()
     jtype = model.joint_type.numpy()
     bodies = {label: i for i, label in enumerate(model.body_label)}
-    free = None
     import newton
 
     free = int(newton.JointType.FREE)

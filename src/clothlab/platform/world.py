@@ -340,18 +340,3 @@ class ClothWorld:
             # a captured graph cannot replay.
             self._wp.copy(self.state_0.particle_q, s0.particle_q)
             self._wp.copy(self.state_0.particle_qd, s0.particle_qd)
-
-
-def run_checked(world: ClothWorld, frames: int, every: int) -> str | None:
-    """Advance ``frames`` frames, asking the watchdog every ``every`` frames.
-
-    Returns:
-        The watchdog's reason if it stopped the run early, else ``None``.
-    """
-    for k in range(frames):
-        world.step_frame()
-        if (k + 1) % every == 0:
-            reason = world.check()
-            if reason is not None:
-                return reason
-    return None

@@ -23,8 +23,6 @@ import numpy as np
 from clothlab.errors import ClothlabError
 from clothlab.registry import lookup
 
-SCENARIOS = ("lift-towel", "stretch-strip")
-
 
 @dataclass(frozen=True)
 class LiftTowelCfg:
@@ -231,6 +229,10 @@ def stretch_strip(team: str, preset: str = "coarse", seed: int = 0, cfg=None, pr
     return summary, ep
 
 
+#: Scenario name → runner ``(team, preset, seed, cfg=None, progress=None) -> (summary, episode)``.
+SCENARIOS = {"lift-towel": lift_towel, "stretch-strip": stretch_strip}
+
+
 def get_scenario(name: str):
     """The runner of a scenario (registry lookup with the valid names in the error)."""
-    return lookup({"lift-towel": lift_towel, "stretch-strip": stretch_strip}, name, "scenario")
+    return lookup(SCENARIOS, name, "scenario")
