@@ -145,11 +145,23 @@ class Episode:
         elif not groups:
             self.last_eq = None
         eq = self.last_eq
-        samples = {}
+        truth = {}
         for prefix, hand in self.hands.items():
             p, r = hand.sensor_pose()
-            true = wrench_on_hand(eq, hand.anchor_name, p, r) if eq else np.zeros(6)
-            reading = [self.sensors[prefix].read(true) for _ in range(w.clock.ticks_per_frame)][-1]
+            truth[prefix] = (r, wrench_on_hand(eq, hand.anchor_name, p, r) if eq else np.zeros(6))
+            # only a converged reading may decide a slip (see docs/forces.md, limits)
+            held = eq is not None and eq.converged and hand.anchor_name in eq.forces_N
+            if held and hand.check_slip(eq.forces_N[hand.anchor_name]):
+                self.event("slip", member=prefix, bound_n=hand.bound_n)
+        ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
+        for k in range(ticks):  # every control tick is a sensor sample (1 kHz)
+            self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self._tick(truth, eq))
+
+    def _tick(self, truth: dict, eq) -> dict:
+        """One control tick's readings of every hand's sensors from the frame's true wrenches."""
+        samples = {}
+        for prefix, (r, true) in truth.items():
+            reading = self.sensors[prefix].read(true)
             samples[f"ft_{prefix}"] = reading
             samples[f"ft_force_world_{prefix}"] = r @ reading[:3]
             samples[f"true_force_world_{prefix}"] = r @ true[:3]
@@ -157,10 +169,6 @@ class Episode:
                 tau, estimate = self._joint_torques(prefix, r @ true[:3], r @ true[3:])
                 samples[f"tau_{prefix}"] = tau
                 samples[f"ee_force_estimate_world_{prefix}"] = estimate
-            # only a converged reading may decide a slip (see docs/forces.md, limits)
-            held = eq is not None and eq.converged and hand.anchor_name in eq.forces_N
-            if held and hand.check_slip(eq.forces_N[hand.anchor_name]):
-                self.event("slip", member=prefix, bound_n=hand.bound_n)
         samples["balance_error_N"] = eq.balance_error_N if eq else 0.0
         samples["force_converged"] = bool(eq.converged) if eq else True
-        self.rec.add_sample(w.time_s, **samples)
+        return samples
