@@ -6,17 +6,9 @@ import pytest
 from clothlab.cloth.objects import custom_object, get_object
 from clothlab.cloth.settle import cloth_mesh, settle
 from clothlab.cloth.start import StartCfg
-from clothlab.platform.equilibrium import EquilibriumSolver, coupling_graph, distance2_colours
+from clothlab.platform.equilibrium import EquilibriumCfg, EquilibriumSolver
 from clothlab.platform.scene import SceneCfg
 from clothlab.platform.world import ClothWorld
-
-
-def test_distance2_colouring_separates_neighbourhoods():
-    mesh = cloth_mesh(SceneCfg(cloth=get_object("towel-small")))
-    graph = coupling_graph(mesh.vertex_count, mesh.faces, np.zeros((0, 4), dtype=int))
-    for colour in distance2_colours(graph):
-        counts = np.asarray(graph[colour].sum(axis=0)).ravel()
-        assert counts.max() <= 1  # no vertex is a neighbour of two vertices of one colour
 
 
 @pytest.fixture(scope="module")
@@ -28,9 +20,11 @@ def hung_towel():
 def test_towel_hung_by_two_corners_each_corner_carries_half_its_weight(hung_towel):
     w = hung_towel.world
     left, right = hung_towel.held
-    eq = EquilibriumSolver(w).solve({"left": [left], "right": [right]})
+    eq = EquilibriumSolver(w, EquilibriumCfg(balance_tolerance=0.002)).solve(
+        {"left": [left], "right": [right]}
+    )
     weight = w.cloth_mass_kg * 9.81
-    assert eq.converged and eq.balance_error_N < 0.005 * weight
+    assert eq.converged and eq.balance_error_N < 0.002 * weight
     fl, fr = eq.forces_N["left"], eq.forces_N["right"]
     assert fl[2] + fr[2] == pytest.approx(weight, rel=0.01)  # the held weight
     assert fl[2] == pytest.approx(fr[2], rel=0.02)  # symmetric hold, symmetric share

@@ -9,8 +9,8 @@ bias is systematic, so averaging does not remove it.
 What: starting from the simulated positions, this module converges the *static* problem of the
 free vertices — elastic forces (Newton's own VBD membrane and bending terms, evaluated by its warp
 functions), gravity and inertia (``−m a`` from the simulation) — with the held vertices fixed,
-by a few proximal Newton iterations on a finite-difference stiffness matrix (assembled in
-``3 × colours`` force evaluations with a distance-2 colouring of the mesh). The reactions of the
+by a few proximal Newton iterations on a finite-difference stiffness matrix (assembled element
+by element in one kernel launch, :mod:`clothlab.platform.stiffness`). The reactions of the
 held groups at that equilibrium are the converged hold forces. Vertices resting on the table or
 the floor form a ``support`` group that sticks (static friction), so a towel lying on the table
 reads its weight there.
@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.platform.engine import import_newton
+from clothlab.platform.stiffness import StiffnessFD
 from clothlab.validate import require_positive
 
 wp, _newton = import_newton()
@@ -132,40 +133,6 @@ def _norm(r: np.ndarray, fixed: np.ndarray) -> float:
     return float(np.linalg.norm(np.where(fixed, 0.0, r)))
 
 
-def coupling_graph(n: int, triangles: np.ndarray, bending_edges: np.ndarray):
-    """Sparse boolean ``(n, n)`` matrix of vertices that share an element (stiffness pattern)."""
-    from scipy import sparse
-
-    rows, cols = [], []
-    for elems in (triangles, bending_edges):
-        for a in range(elems.shape[1]):
-            for b in range(elems.shape[1]):
-                ok = (elems[:, a] >= 0) & (elems[:, b] >= 0)
-                rows.append(elems[ok, a])
-                cols.append(elems[ok, b])
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    g = sparse.coo_matrix((np.ones(r.size, dtype=bool), (r, c)), shape=(n, n)).tocsr()
-    return (g + sparse.identity(n, dtype=bool, format="csr")).astype(bool)
-
-
-def distance2_colours(graph) -> list[np.ndarray]:
-    """Greedy colouring in which no two vertices of a colour share a neighbour.
-
-    Perturbing all vertices of one colour at once then changes each vertex's force through at
-    most one perturbed vertex, so a stiffness column block can be read off one evaluation.
-    """
-    square = (graph.astype(np.int32) @ graph.astype(np.int32)).tocsr()
-    n = graph.shape[0]
-    colour = np.full(n, -1)
-    for v in range(n):
-        used = set(colour[square.indices[square.indptr[v] : square.indptr[v + 1]]].tolist())
-        c = 0
-        while c in used:
-            c += 1
-        colour[v] = c
-    return [np.flatnonzero(colour == c) for c in range(colour.max() + 1)]
-
-
 class EquilibriumSolver:
     """Converges the static problem of a cloth world's free vertices (see the module docstring).
 
@@ -179,8 +146,8 @@ class EquilibriumSolver:
         self.cfg = cfg or EquilibriumCfg()
         m = world.model
         self._n = world.particle_count
-        self._graph = coupling_graph(self._n, m.tri_indices.numpy(), m.edge_indices.numpy())
-        self._colours = distance2_colours(self._graph)
+        self._stiffness = StiffnessFD(m, world.device, self.cfg.fd_step_m, world.clock.physics_dt_s)
+        self._jac = None  # (positions, stiffness) of the last assembly
         self._pos = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
         self._out = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
         g = np.array([0.0, 0.0, -world.cfg.gravity_m_s2])
@@ -220,30 +187,21 @@ class EquilibriumSolver:
         return np.flatnonzero(on_top | (positions[:, 2] <= reach))
 
     def stiffness(self, positions: np.ndarray):
-        """Sparse ``(3N, 3N)`` Jacobian ``∂f/∂x`` of the elastic forces, by central differences."""
-        from scipy import sparse
+        """Sparse ``(3N, 3N)`` Jacobian ``∂f/∂x`` of the elastic forces, by central differences.
 
-        eps, rows, cols, vals = self.cfg.fd_step_m, [], [], []
-        for colour in self._colours:
-            block = self._graph[colour].tocoo()  # (local owner j, neighbour k)
-            owner, k = colour[block.row], block.col
-            for d in range(3):
-                plus, minus = positions.copy(), positions.copy()
-                plus[colour, d] += eps
-                minus[colour, d] -= eps
-                df = (self.elastic_forces(plus) - self.elastic_forces(minus)) / (2.0 * eps)
-                for c in range(3):
-                    rows.append(3 * k + c)
-                    cols.append(3 * owner + d)
-                    vals.append(df[k, c])
-        r, c, v = (np.concatenate(x) for x in (rows, cols, vals))
-        return sparse.csr_matrix((v, (r, c)), shape=(3 * self._n, 3 * self._n))
+        The last assembly is kept: asking again at the same positions (a rejected step that
+        only raises the damping, a new friction pass) costs nothing.
+        """
+        if self._jac is None or not np.array_equal(self._jac[0], positions):
+            self._jac = (positions.copy(), self._stiffness(positions))
+        return self._jac[1]
 
     def solve(
         self,
         held: dict[str, np.ndarray],
         positions: np.ndarray | None = None,
         accelerations: np.ndarray | None = None,
+        velocities: np.ndarray | None = None,
         support: bool = True,
         warm_start: bool = False,
     ) -> Equilibrium:
@@ -254,6 +212,8 @@ class EquilibriumSolver:
             positions: ``(N, 3)`` start positions [m]; default the world's current state.
             accelerations: ``(N, 3)`` vertex accelerations to keep as inertia ``−m a`` [m/s²];
                 default zero (quasi-static).
+            velocities: ``(N, 3)`` vertex velocities [m/s]; with them the simulation's air drag
+                ``−c m v`` (``SolverCfg.air_damping_per_s``) joins the external forces.
             support: Vertices on the table top or floor form a ``support`` group held by
                 Coulomb friction: they stick while their reaction stays inside the friction cone
                 and slide (free in the plane, pushed back by ``μ N``) where it would leave it.
@@ -273,18 +233,22 @@ class EquilibriumSolver:
         external = self._weight.copy()
         if accelerations is not None:
             external -= self.world.masses[:, None] * accelerations
+        if velocities is not None:
+            drag = self.world.cfg.solver.air_damping_per_s
+            external -= drag * self.world.masses[:, None] * np.asarray(velocities, dtype=float)
         friction = np.zeros((self._n, 3))
-        reuse = warm_start and self._last is not None
+        reuse = warm_start and self._last is not None and np.array_equal(self._last[0], fixed)
+        x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if reuse else x_sim
         for _ in range(self.cfg.friction_passes if len(sup) else 1):
-            x, r, it, balance = self._converge(x_sim, fixed, external + friction, reuse)
+            x, r, it, balance = self._converge(x, fixed, external + friction, reuse)
             if not len(sup) or not self._slide(sup, r, fixed, friction):
                 break
-            reuse = False
+            reuse = False  # the next pass starts from this one's state, with a fresh stiffness
         self._last = (fixed.copy(), x, x_sim)
         weight = float(np.abs(self._weight[:, 2]).sum())
         return self._result(x, x_sim, r, friction, groups, fixed, balance, weight, it)
 
-    def _converge(self, x_sim, fixed, external, reuse):
+    def _converge(self, x, fixed, external, reuse):
         """Damped Newton (Levenberg–Marquardt) iterations on the free degrees of freedom.
 
         A step is kept only if it lowers the free residual. A rejected step from a reused (stale)
@@ -292,8 +256,6 @@ class EquilibriumSolver:
         tenfold (towards small gradient steps). Steps are capped at
         ``max_step_m`` per vertex, so a compressed, indefinite region cannot throw the solve far.
         """
-        reuse = reuse and np.array_equal(self._last[0], fixed)
-        x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if reuse else x_sim
         free, weight = ~fixed.ravel(), float(np.abs(self._weight[:, 2]).sum())
         r = self.elastic_forces(x) + external
         norm, damping, refactor = _norm(r, fixed), self.cfg.proximal_rate_per_s**2, not reuse

@@ -2,7 +2,8 @@
 
 The control loop, per frame of the cloth world's clock: sample the planned joint trajectories,
 pose the robots, move the held cloth with the hands, step the physics, then sense — converge the
-held cloth's equilibrium (warm-started, at ``solve_rate_hz``; the wrist sensors sample the last
+held cloth's balance of forces — elastic, weight, drag and inertia (warm-started, at
+``solve_rate_hz``; the wrist sensors sample the last
 solution at their own rate in between), turn each hand's reaction into its wrist sensor reading,
 and let a hand slip if its hold exceeds the friction bound.
 """
@@ -67,6 +68,7 @@ class Episode:
         self.equilibrium = EquilibriumSolver(world)
         self.rec = Recording()
         self.last_eq = None
+        self._last_motion = None  # (time, velocities) at the last solve
         self.joint_torque = joint_torque or JointTorqueCfg()
         self._rng = rng
         self.state: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
@@ -141,7 +143,10 @@ class Episode:
         groups = {h.anchor_name: h.vertices for h in self.hands.values() if h.vertices.size}
         changed = self.last_eq is None or set(groups) != set(self.last_eq.forces_N) - {"support"}
         if groups and (changed or w.frame % self.solve_every == 0):
-            self.last_eq = self.equilibrium.solve(groups, warm_start=True)
+            v, a = self._motion()
+            self.last_eq = self.equilibrium.solve(
+                groups, accelerations=a, velocities=v, warm_start=True
+            )
         elif not groups:
             self.last_eq = None
         eq = self.last_eq
@@ -156,6 +161,22 @@ class Episode:
         ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
         for k in range(ticks):  # every control tick is a sensor sample (1 kHz)
             self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self._tick(truth, eq))
+
+    def _motion(self) -> tuple[np.ndarray, np.ndarray]:
+        """The cloth's velocities and its mean accelerations since the last solve.
+
+        The wrist then reads the dynamic load (the cloth's weight, drag and inertia ``m a``), not
+        only the static one; the mean over the solve interval keeps the frame-to-frame jitter of
+        the simulated velocities out of it.
+        """
+        w, v = self.world, self.world.velocities()
+        if self._last_motion is None or w.time_s <= self._last_motion[0]:
+            a = np.zeros_like(v)
+        else:
+            t0, v0 = self._last_motion
+            a = (v - v0) / (w.time_s - t0)
+        self._last_motion = (w.time_s, v)
+        return v, a
 
     def _tick(self, truth: dict, eq) -> dict:
         """One control tick's readings of every hand's sensors from the frame's true wrenches."""

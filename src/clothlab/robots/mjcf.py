@@ -116,6 +116,8 @@ _TABLE_TOP_M = TABLE.size_m[2]
 #: Two Pandas on the table top, 1.0 m apart on its long axis and facing each other: each reaches
 #: the table centre at 0.5 m of its 0.855 m reach, the cloth lies at the bases' height.
 _PANDA_X_M = 0.5
+#: The wide layout: bases 0.2 m beyond the table's short ends (x = ±0.6 m).
+_PANDA_WIDE_X_M = 0.8
 #: Two TIAGos on the two long sides, 0.45 m from the table edge (0.35 m), facing the table.
 _TIAGO_Y_M = TABLE.size_m[1] / 2 + 0.45
 
@@ -129,6 +131,15 @@ TEAMS: dict[str, TeamCfg] = {
                 MemberCfg("right", "panda", (_PANDA_X_M, 0.0, _TABLE_TOP_M), math.pi),
             ),
             description="two Pandas mounted on the table top at x = ∓0.5 m, facing each other",
+        ),
+        TeamCfg(
+            name="panda-pair-wide",
+            members=(
+                MemberCfg("left", "panda", (-_PANDA_WIDE_X_M, 0.0, _TABLE_TOP_M), 0.0),
+                MemberCfg("right", "panda", (_PANDA_WIDE_X_M, 0.0, _TABLE_TOP_M), math.pi),
+            ),
+            description="two Pandas on pedestals beside the table's short ends at x = ∓0.80 m, "
+            "facing each other (a 1 m long edge of cloth fits between their hands)",
         ),
         TeamCfg(
             name="tiago-pair",

@@ -32,8 +32,10 @@ class LiftTowelCfg:
     """Cloth object (registry name)."""
     approach_height_m: float = 0.08
     """Pre-grasp height of the tool above a corner [m]."""
-    lift_height_m: float = 0.45
-    """How far the corners are lifted [m] (the small towel hangs 0.30 m below them)."""
+    clearance_m: float = 0.12
+    """The corners are lifted by the towel's hanging length plus this clearance [m]. The hanging
+    length is the largest distance of any point of the towel from the line through the two grasped
+    corners (0.30 m for corners sharing a long edge of the small towel, 0.50 m for a short edge)."""
     hold_s: float = 2.0
     """How long the towel is held still [s]."""
     average_last_s: float = 1.0
@@ -82,7 +84,7 @@ def _build(team: str, preset: str, cfg, rng, cloth=None):
     return Episode(world, TeamMotion(model, IKSolver(model)), rng), model
 
 
-def _corner_targets(ep, model) -> dict[str, np.ndarray]:
+def _corner_names(ep) -> dict[str, str]:
     """Each member's corner: the towel corner nearest its base, distinct between members."""
     q, corners = ep.world.positions(), ep.world.mesh.corners
     taken, out = set(), {}
@@ -95,8 +97,19 @@ def _corner_targets(ep, model) -> dict[str, np.ndarray]:
         ]
         _, name = min(free)
         taken.add(name)
-        out[prefix] = q[corners[name]]
+        out[prefix] = name
     return out
+
+
+def _hanging_length(mesh, a: int, b: int) -> float:
+    """How far the cloth hangs below the line through its vertices ``a`` and ``b`` [m].
+
+    Measured on the rest (material) shape: the largest distance of any vertex from that line.
+    """
+    uv = np.asarray(mesh.rest_uv, dtype=float)
+    axis = (uv[b] - uv[a]) / np.linalg.norm(uv[b] - uv[a])
+    rel = uv - uv[a]
+    return float(np.abs(rel[:, 0] * axis[1] - rel[:, 1] * axis[0]).max())
 
 
 def _pose(model, prefix: str, position: np.ndarray):
@@ -117,7 +130,9 @@ def lift_towel(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progr
     rng = np.random.default_rng(seed)
     wall0 = time.perf_counter()
     ep, model = _build(team, preset, cfg, rng)
-    corners = _corner_targets(ep, model)
+    corner_names = _corner_names(ep)
+    q = ep.world.positions()
+    corners = {p: q[ep.world.mesh.corners[n]] for p, n in corner_names.items()}
     up = np.array([0.0, 0.0, 1.0])
     stages = [
         ("approach", {p: c + cfg.approach_height_m * up for p, c in corners.items()}),
@@ -130,7 +145,9 @@ def lift_towel(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progr
     captured = {p: ep.close(p) for p in corners}
     if not all(captured.values()):
         raise ClothlabError(f"a gripper caught no cloth: {captured}")
-    ep.move({p: _pose(model, p, c + cfg.lift_height_m * up) for p, c in corners.items()}, frozen)
+    a, b = (ep.world.mesh.corners[n] for n in corner_names.values())
+    lift = _hanging_length(ep.world.mesh, a, b) + cfg.clearance_m
+    ep.move({p: _pose(model, p, c + lift * up) for p, c in corners.items()}, frozen)
     _report(progress, "lift")
     ep.wait(cfg.hold_s)
     _report(progress, "hold")

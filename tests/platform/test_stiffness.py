@@ -1,0 +1,56 @@
+"""The element-wise stiffness assembly against differences of whole force evaluations."""
+
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import custom_object, get_object
+from clothlab.cloth.resolution import get_resolution
+from clothlab.cloth.settle import cloth_mesh
+from clothlab.platform.equilibrium import EquilibriumSolver
+from clothlab.platform.scene import SceneCfg
+from clothlab.platform.stiffness import coupling_graph, distance2_colouring
+from clothlab.platform.world import ClothWorld
+
+
+def test_distance2_colouring_separates_neighbourhoods():
+    mesh = cloth_mesh(SceneCfg(cloth=get_object("towel-small")))
+    graph = coupling_graph(mesh.vertex_count, mesh.faces, np.zeros((0, 4), dtype=int))
+    colour = distance2_colouring(graph)
+    for c in range(colour.max() + 1):
+        counts = np.asarray(graph[np.flatnonzero(colour == c)].sum(axis=0)).ravel()
+        assert counts.max() <= 1  # no vertex is a neighbour of two vertices of one colour
+
+
+@pytest.fixture(scope="module")
+def crumpled():
+    """A small strip bent and stretched out of its rest shape (membrane and bending loaded)."""
+    scene = SceneCfg(cloth=custom_object(0.12, 0.08), resolution=get_resolution("coarse"))
+    mesh = cloth_mesh(scene)
+    rng = np.random.default_rng(3)
+    u, v = mesh.rest_uv.T
+    pos = np.c_[1.1 * u, v, 1.2 + 0.05 * np.sin(12 * u)] + rng.normal(0, 2e-3, (len(u), 3))
+    world = ClothWorld(scene, mesh, pos)
+    return EquilibriumSolver(world), pos
+
+
+def test_stiffness_equals_the_difference_of_whole_force_evaluations(crumpled):
+    solver, pos = crumpled
+    k = solver.stiffness(pos).toarray()
+    n, h = pos.shape[0], 1e-5
+    dense = np.zeros((3 * n, 3 * n))
+    for j in range(3 * n):
+        plus, minus = pos.copy(), pos.copy()
+        plus.flat[j] += h
+        minus.flat[j] -= h
+        dense[:, j] = (solver.elastic_forces(plus) - solver.elastic_forces(minus)).ravel() / (2 * h)
+    scale = np.abs(dense).max()
+    assert scale > 1.0  # the state is loaded: the comparison is not of zeros
+    assert np.abs(k - dense).max() < 5e-3 * scale  # float32 round-off of both differences
+
+
+def test_stiffness_is_symmetric_and_kept_for_the_same_positions(crumpled):
+    solver, pos = crumpled
+    k = solver.stiffness(pos)
+    assert solver.stiffness(pos.copy()) is k  # same state: no new assembly
+    dense = k.toarray()
+    assert np.abs(dense - dense.T).max() < 2e-3 * np.abs(dense).max()  # a conservative force
