@@ -131,8 +131,11 @@ def coupling_graph(n: int, triangles: np.ndarray, bending_edges: np.ndarray):
 
 
 def distance2_colouring(graph) -> np.ndarray:
-    """Greedy colouring (one colour index per vertex) in which no two vertices of a colour are
-    neighbours or share a neighbour, so no element holds two vertices of one colour."""
+    """Greedy distance-2 colouring: one colour index per vertex.
+
+    No two vertices of a colour are neighbours or share a neighbour, so no element holds two
+    vertices of one colour.
+    """
     square = (graph.astype(np.int32) @ graph.astype(np.int32)).tocsr()
     n = graph.shape[0]
     colour = np.full(n, -1)
@@ -198,8 +201,10 @@ class StiffnessFD:
         """Sparse CSR ``(3N, 3N)`` Jacobian of the elastic forces at ``positions`` [N/m]."""
         m, dev, h = self._m, self._device, self._h
         self._x.assign(np.asarray(positions, dtype=np.float32))
-        wp.launch(_perturbed_copies, dim=self._copies.shape,
-                  inputs=[self._x, self._colour, h], outputs=[self._copies], device=dev)  # fmt: skip
+        wp.launch(
+            _perturbed_copies, dim=self._copies.shape, inputs=[self._x, self._colour, h],
+            outputs=[self._copies], device=dev,
+        )  # fmt: skip
         if self._tri_out.shape[0]:
             wp.launch(
                 _triangle_columns, dim=(self._tri_out.shape[0], 3, 3),

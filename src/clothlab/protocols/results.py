@@ -30,6 +30,7 @@ class ForceStats:
     max_N: float
 
     def to_dict(self) -> dict[str, float]:
+        """Plain-data form."""
         return {"min_N": self.min_N, "avg_N": self.avg_N, "max_N": self.max_N}
 
 
@@ -67,6 +68,7 @@ class SegmentResult:
                           max(s.max_N for s in f))  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (``score_sheet.json``)."""
         stats = self.force_stats()
         return {
             "phases": dict(self.phases),
@@ -81,6 +83,7 @@ class SegmentResult:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> SegmentResult:
+        """Inverse of :meth:`to_dict`."""
         return cls(
             phases=dict(d["phases"]),
             measurements=dict(d.get("measurements", {})),
@@ -112,6 +115,7 @@ class TrialResult:
     """Simulated time of the trial [s]."""
 
     def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (``score_sheet.json``, ``result.json``)."""
         return {
             "task": self.task, "object": self.object_name, "start": self.start,
             "strategy": self.strategy, "trial": self.trial, "seed": self.seed,
@@ -122,12 +126,14 @@ class TrialResult:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> TrialResult:
+        """Inverse of :meth:`to_dict`."""
         return cls(
             task=d["task"], object_name=d["object"], start=d["start"], strategy=d["strategy"],
             trial=int(d["trial"]), seed=int(d["seed"]),
             segments=tuple(SegmentResult.from_dict(s) for s in d["segments"]),
             planned_grasps={k: list(v) for k, v in d.get("planned_grasps", {}).items()},
-            wall_time_s=float(d.get("wall_time_s", 0.0)), sim_time_s=float(d.get("sim_time_s", 0.0)),
+            wall_time_s=float(d.get("wall_time_s", 0.0)),
+            sim_time_s=float(d.get("sim_time_s", 0.0)),
         )  # fmt: skip
 
 
