@@ -42,3 +42,7 @@ class SimulationError(ClothlabError, RuntimeError):
 
 class RecordingError(ClothlabError, OSError):
     """A recording file is missing, unreadable or of an unknown format version."""
+
+
+class AssumptionError(ClothlabError):
+    """A strategy asked for knowledge its declared assumptions do not allow."""

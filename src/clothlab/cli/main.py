@@ -12,7 +12,7 @@ from clothlab.errors import ClothlabError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    from clothlab.cli import cloth, demo, info, robots
+    from clothlab.cli import cloth, demo, info, protocol, robots
 
     parser = argparse.ArgumentParser(
         prog="clothlab",
@@ -28,6 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     cloth.register(sub)
     demo.register(sub)
     robots.register(sub)
+    protocol.register(sub)
     return parser
 
 

@@ -237,14 +237,20 @@ class EquilibriumSolver:
             drag = self.world.cfg.solver.air_damping_per_s
             external -= drag * self.world.masses[:, None] * np.asarray(velocities, dtype=float)
         friction = np.zeros((self._n, 3))
-        reuse = warm_start and self._last is not None and np.array_equal(self._last[0], fixed)
+        reuse = (
+            warm_start
+            and self._last is not None
+            and self._last[3]  # never start from an equilibrium that did not converge
+            and np.array_equal(self._last[0], fixed)
+        )
         x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if reuse else x_sim
         for _ in range(self.cfg.friction_passes if len(sup) else 1):
             x, r, it, balance = self._converge(x, fixed, external + friction, reuse)
             if not len(sup) or not self._slide(sup, r, fixed, friction):
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
-        self._last = (fixed.copy(), x, x_sim)
+        converged = balance <= self.cfg.balance_tolerance * float(np.abs(self._weight[:, 2]).sum())
+        self._last = (fixed.copy(), x, x_sim, converged)
         weight = float(np.abs(self._weight[:, 2]).sum())
         return self._result(x, x_sim, r, friction, groups, fixed, balance, weight, it)
 

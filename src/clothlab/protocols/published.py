@@ -1,7 +1,8 @@
 """The published real-robot baselines (Paper C, Table C.2; SPEC §5), for every report's comparison.
 
 Rates are fractions; quality errors are fractions (Task 1: rotation, length, width) or percent
-(Task 2 fold error, as the benchmark writes it); times in seconds; forces in newtons. ``None``
+(Task 2 fold error, as the benchmark writes it; the Task 2 row is the first fold — the only one the
+paper reports); times in seconds; forces in newtons. ``None``
 means the paper reports no value (the phase does not exist, or the figure was not measured).
 """
 

@@ -108,7 +108,8 @@ class TrialResult:
     """The trial's seed (from the run's seed and the trial number)."""
     segments: tuple[SegmentResult, ...]
     planned_grasps: dict[str, list[float]] = field(default_factory=dict)
-    """Planned grasping points in the cloth's material coordinates ``(u, v)`` [m], by label."""
+    """Planned grasping points by label: fractions ``(a, b)`` of the cloth's length and width from
+    its ``-u-v`` corner."""
     wall_time_s: float = 0.0
     """Wall-clock time the trial took [s]."""
     sim_time_s: float = 0.0

@@ -19,7 +19,9 @@ Layout::
     published                       the real-robot baseline's row of Paper C Table C.2, or null
     seeds, config, provenance       per-trial seeds; the resolved run config; git and versions
     notes                           remarks the report shows (formula discrepancies, limits)
-    files                           per trial: relative paths of its recording, snapshots, video
+    files                           per trial number: paths relative to the run folder —
+                                    "recording", "snapshots" (list: fold_k.png), "grasps",
+                                    "forces", "final" (PNGs), "video" (mp4)
 """
 
 from __future__ import annotations

@@ -32,7 +32,7 @@ def segment_summary(trials: list[TrialResult], index: int) -> dict[str, Any]:
         marks = [s.phases.get(p) for s in segs if s.phases.get(p) is not None]
         rates[p] = sum(marks) / len(marks) if marks else None
     ok = [s for s in segs if s.success]
-    quality_keys = sorted({k for s in ok for k in (s.quality or {})})
+    quality_keys = list(dict.fromkeys(k for s in ok for k in (s.quality or {})))  # first seen
     quality = {k: _mean_var([s.quality[k] for s in ok if k in (s.quality or {})])["mean"]
                for k in quality_keys}  # fmt: skip
     stats = [s.force_stats() for s in ok if s.force_stats() is not None]

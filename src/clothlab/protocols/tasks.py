@@ -65,7 +65,7 @@ class ProtocolSpec:
     measurements: tuple[str, ...]
     """Names of the per-segment measurements on the sheet (drops h1…h6, or areas)."""
     template: str
-    """File name of the official scoring-sheet template in ``reference/ral-si``."""
+    """File name of the official scoring-sheet template (shipped in ``protocols/templates``)."""
     default_team: str
     """The robot team of the task's baseline."""
 

@@ -69,6 +69,8 @@ class Episode:
         self.rec = Recording()
         self.last_eq = None
         self._last_motion = None  # (time, velocities) at the last solve
+        self.last_sample: dict | None = None  # the last control tick's readings
+        self.on_frame: list = []  # callables(episode) run after every frame (video, progress)
         self.joint_torque = joint_torque or JointTorqueCfg()
         self._rng = rng
         self.state: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
@@ -83,14 +85,20 @@ class Episode:
 
     def move(self, targets, frozen=()) -> None:
         """Plan and execute a synchronised move of the targeted tool centre points."""
-        duration = self.motion.plan(targets, frozen)
-        self.event("move", members=sorted(targets), duration_s=duration)
+        self._run(self.motion.plan(targets, frozen), sorted(targets))
+
+    def _run(self, duration: float, members: list[str]) -> None:
+        self.event("move", members=members, duration_s=duration)
         t0 = self.world.time_s
         while self.world.time_s - t0 < duration - 1e-9:
             t = self.world.time_s - t0 + self.world.clock.frame_dt_s
             for prefix, qva in self.motion.sample(t).items():
                 self._pose(prefix, qva)
             self._frame()
+
+    def move_path(self, paths, frozen=()) -> None:
+        """Plan and execute synchronised Cartesian paths (:meth:`TeamMotion.plan_path`)."""
+        self._run(self.motion.plan_path(paths, frozen), sorted(paths))
 
     def wait(self, seconds: float) -> None:
         """Hold still for ``seconds``, sensing."""
@@ -137,6 +145,8 @@ class Episode:
             hand.follow()
         self.world.step_frame()
         self._sense()
+        for callback in self.on_frame:
+            callback(self)
 
     def _sense(self) -> None:
         w = self.world
@@ -160,7 +170,8 @@ class Episode:
                 self.event("slip", member=prefix, bound_n=hand.bound_n)
         ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
         for k in range(ticks):  # every control tick is a sensor sample (1 kHz)
-            self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self._tick(truth, eq))
+            self.last_sample = self._tick(truth, eq)
+            self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self.last_sample)
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
         """The cloth's velocities and its mean accelerations since the last solve.

@@ -8,11 +8,11 @@ and finish together. Unreachable keyframes are refused with the IK's report, nev
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from clothlab.errors import ClothlabError
+from clothlab.errors import ClothlabError, ConfigError
 from clothlab.robots.ik import IKSolver, Pose
 from clothlab.robots.mjcf import TeamModel
 from clothlab.robots.trajectory import JointTrajectory, TrajectoryCfg, plan_trajectory, synchronize
@@ -53,11 +53,7 @@ class TeamMotion:
         for prefix in targets:
             spec = self.team.member(prefix).spec
             start, goal = self.ik.arm_q(self.qpos, prefix), self.ik.arm_q(result.q, prefix)
-            # IK may end on a joint limit; plans keep a small margin inside it (≤ 1 mrad / mm)
-            margin = self.cfg.position_margin_rad
-            lo = np.asarray(spec.limits.position_min) + margin
-            hi = np.asarray(spec.limits.position_max) - margin
-            goal = np.clip(goal, lo, hi)
+            goal = self._clip(prefix, goal)  # IK may end on a joint limit (≤ 1 mrad / mm)
             qpos[list(self.team.member(prefix).arm_qpos)] = goal
             trajectories[prefix] = plan_trajectory(
                 spec.limits, np.stack([start, goal]), self.cfg, spec.arm_joints
@@ -66,6 +62,50 @@ class TeamMotion:
         self.segment = dict(zip(trajectories, synced, strict=True))
         self.qpos = qpos
         return max(t.duration_s for t in synced)
+
+    def plan_path(self, paths: Mapping[str, Sequence[Pose]], frozen=()) -> float:
+        """Plan a synchronised Cartesian path: every member through its poses, in step.
+
+        Dense IK: the team is solved at every waypoint in turn, each solve warm-started from the
+        last, so the joints follow the Cartesian path (a line sampled finely, an arc); ruckig
+        then times one jerk-limited trajectory through the joint waypoints. All members' paths
+        must have the same number of poses (the k-th poses are reached together).
+
+        Raises:
+            ConfigError: Paths of different lengths, or an empty path.
+            ClothlabError: A waypoint is unreachable (which one, and the IK report).
+        """
+        lengths = {len(p) for p in paths.values()}
+        if len(lengths) != 1 or 0 in lengths:
+            raise ConfigError(f"paths need the same, non-zero number of poses, got {lengths}")
+        q, joint_wps = self.qpos.copy(), {p: [self.ik.arm_q(self.qpos, p)] for p in paths}
+        for k in range(lengths.pop()):
+            result = self.ik.solve({p: path[k] for p, path in paths.items()}, q0=q, frozen=frozen)
+            if not result.converged:
+                who = ", ".join(result.unreachable) or "the team"
+                raise ClothlabError(
+                    f"path waypoint {k} unreachable for {who}: "
+                    f"position errors {result.position_error_m}, "
+                    f"stop reason {result.stop_reason}"
+                )
+            q = result.q.copy()
+            for p in paths:
+                joint_wps[p].append(self._clip(p, self.ik.arm_q(q, p)))
+        trajectories = {}
+        for p, wps in joint_wps.items():
+            spec = self.team.member(p).spec
+            q[list(self.team.member(p).arm_qpos)] = wps[-1]
+            trajectories[p] = plan_trajectory(spec.limits, np.stack(wps), self.cfg, spec.arm_joints)
+        synced = synchronize(list(trajectories.values()))
+        self.segment = dict(zip(trajectories, synced, strict=True))
+        self.qpos = q
+        return max(t.duration_s for t in synced)
+
+    def _clip(self, prefix: str, q: np.ndarray) -> np.ndarray:
+        """Joint positions kept a small margin inside the limits (IK may end on one)."""
+        spec, margin = self.team.member(prefix).spec, self.cfg.position_margin_rad
+        lo = np.asarray(spec.limits.position_min) + margin
+        return np.clip(q, lo, np.asarray(spec.limits.position_max) - margin)
 
     def sample(self, t: float) -> dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Arm joint positions, velocities and accelerations ``t`` s into the segment."""

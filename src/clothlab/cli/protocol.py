@@ -1,0 +1,128 @@
+"""``clothlab protocol``: list the benchmark tasks, run a sub-task's trials, rebuild reports."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``protocol`` command group."""
+    p = sub.add_parser("protocol", help="benchmark tasks: list, run trials, rebuild score sheets")
+    group = p.add_subparsers(dest="protocol_command", metavar="SUBCOMMAND", required=True)
+    lst = group.add_parser("list", help="tasks, their start configurations and the strategies")
+    lst.add_argument("--json", action="store_true", help="print JSON")
+    lst.set_defaults(run=run_list)
+    run = group.add_parser(
+        "run",
+        help="run the trials of one sub-task and write its score sheets",
+        description="Runs TASK from start configuration --start with a strategy, --trials times "
+        "(the benchmark's five by default), each with its own seed; writes per-trial recordings, "
+        "pictures and videos under DIR/trials/ and the score sheet as DIR/score_sheet.{json,csv,"
+        "md,html,xlsx}. Interrupted runs resume: finished trials are kept and skipped.",
+    )
+    run.add_argument("task", help="tablecloth or towel (see 'clothlab protocol list')")
+    run.add_argument("--start", required=True, help="start configuration (pg2, pg1, ft, cr, fd)")
+    run.add_argument("--object", help="cloth object (default: the task's first)")
+    run.add_argument("--strategy", help="strategy (default: the task's baseline)")
+    run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
+    run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
+    run.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
+    run.add_argument("--workers", type=int, default=1, help="parallel trial processes")
+    run.add_argument("--out", required=True, metavar="DIR", help="run folder")
+    run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(run=run_run)
+    rep = group.add_parser(
+        "report",
+        help="rebuild a run's score sheets from its recordings alone",
+        description="Scores every trial of DIR again from its recording.h5 and rewrites "
+        "DIR/score_sheet.*; the simulator is not run.",
+    )
+    rep.add_argument("dir", metavar="DIR", help="a run folder of 'clothlab protocol run'")
+    rep.set_defaults(run=run_report)
+
+
+def run_list(args: argparse.Namespace) -> int:
+    """Print the tasks and strategies."""
+    from clothlab.protocols.strategies import strategies
+    from clothlab.protocols.tasks import PROTOCOLS
+
+    tasks = {
+        n: {"task": s.task, "title": s.title, "objects": list(s.objects), "starts": list(s.starts),
+            "assumptions": [a.text for a in s.assumptions], "folds": s.folds}
+        for n, s in PROTOCOLS.items()
+    }  # fmt: skip
+    strats = {
+        n: {"description": c.description, "team": c.team,
+            "supports": {t: list(v) for t, v in c.supports.items()},
+            "assumptions": sorted(c.assumptions)}
+        for n, c in strategies().items()
+    }  # fmt: skip
+    if args.json:
+        print(json.dumps({"tasks": tasks, "strategies": strats}, indent=2))
+        return 0
+    for n, t in tasks.items():
+        print(f"{n:<11} {t['title']}; starts {', '.join(t['starts'])}; "
+              f"objects {', '.join(t['objects'])}")  # fmt: skip
+    print()
+    for n, c in strats.items():
+        supports = "; ".join(f"{t}: {', '.join(v)}" for t, v in c["supports"].items())
+        print(f"{n:<11} {c['description']} [{c['team']}] ({supports})")
+    return 0
+
+
+def run_run(args: argparse.Namespace) -> int:
+    """Run a sub-task."""
+    from pathlib import Path
+
+    from clothlab.protocols.runner import RunCfg, run_subtask
+    from clothlab.protocols.strategies import default_strategy
+    from clothlab.protocols.tasks import get_protocol
+
+    spec = get_protocol(args.task)
+    cfg = RunCfg(
+        task=args.task, start=args.start, object_name=args.object or spec.objects[0],
+        strategy=args.strategy or default_strategy(args.task), trials=args.trials,
+        preset=args.preset, seed=args.seed, workers=args.workers,
+    )  # fmt: skip
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.trials, unit="trial", desc=f"{cfg.task} {cfg.start}")
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.n = done
+            bar.refresh()
+
+    try:
+        sheet = run_subtask(cfg, Path(args.out), overwrite=args.overwrite, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    _print_summary(sheet, Path(args.out))
+    return 0
+
+
+def run_report(args: argparse.Namespace) -> int:
+    """Rebuild a run's sheets from its recordings."""
+    from pathlib import Path
+
+    from clothlab.protocols.report import write_report
+
+    sheet = write_report(Path(args.dir), rejudge=True)
+    _print_summary(sheet, Path(args.dir))
+    return 0
+
+
+def _print_summary(sheet: dict, out) -> None:
+    print(f"{sheet['title']} — {sheet['object']} {sheet['object_code']}, start {sheet['start']},"
+          f" strategy {sheet['strategy']}, {len(sheet['trials'])} trials")  # fmt: skip
+    for i, seg in enumerate(sheet["summary"]["segments"]):
+        rates = ", ".join(f"{p} {r * 100:.0f} %" for p, r in seg["success_rate"].items()
+                          if r is not None)  # fmt: skip
+        t = seg["time_s"]["mean"]
+        print(f"  segment {i + 1}: {rates}" + (f"; time {t:.1f} s" if t is not None else ""))
+    print(f"score sheet: {out / 'score_sheet.html'}")

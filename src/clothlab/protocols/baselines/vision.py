@@ -1,0 +1,42 @@
+"""What the baselines see in the top view: the cloth segmented by its known colour.
+
+The simulated top camera shades cloth by how much it faces up but keeps its hue (blue-dominant
+in the default colours), so a colour threshold — the benchmark's "cloth colour is known"
+assumption — segments it. Pixel ↔ world conversions use the calibrated camera
+(``Observation.top_view_origin_m`` and ``top_view_mpp``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def cloth_mask(image: np.ndarray, margin: int = 30) -> np.ndarray:
+    """``(H, W)`` pixels whose colour is the cloth's (blue well above red)."""
+    b, r = image[..., 0].astype(int), image[..., 2].astype(int)
+    return b > r + margin
+
+
+def far_edge_y(obs, x_m: float, from_y_m: float, band_m: float = 0.01) -> float | None:
+    """The cloth's farthest extent along +y in the column at world ``x`` (beyond ``from_y``).
+
+    Args:
+        obs: An :class:`~clothlab.protocols.strategy.Observation`.
+        x_m: World x of the column [m].
+        from_y_m: Only cloth beyond this y counts [m].
+        band_m: Half-width of the column [m].
+
+    Returns:
+        World y of the far edge [m], or None where no cloth is seen.
+    """
+    mask, mpp = cloth_mask(obs.top_view), obs.top_view_mpp
+    x0, y0 = obs.top_view_origin_m
+    c0 = int(np.floor((x_m - band_m - x0) / mpp))
+    c1 = int(np.ceil((x_m + band_m - x0) / mpp))
+    cols = mask[:, max(c0, 0) : max(c1, 0) + 1]
+    rows = np.flatnonzero(cols.any(axis=1))
+    if not rows.size:
+        return None
+    y = y0 - (rows + 0.5) * mpp  # row 0 is the top (largest y)
+    y = y[y > from_y_m]
+    return float(y.max()) if y.size else None

@@ -1,0 +1,200 @@
+"""Scoring a trial from its recording alone: phases, measurements, quality, time and forces.
+
+Pure functions of a :class:`~clothlab.platform.recording.Recording` (its events, snapshots, series
+and meta), so ``protocol report`` recomputes every score sheet from the stored recordings.
+
+Rules (SPEC §3, with the simulator's exact observables):
+
+- **Grasp phases.** GR1 is made when at least one hand holds cloth at the end of the phase; GR2
+  when two do. It is *held* if at least as many hands still hold cloth when the segment's MAN
+  phase starts (a grasp lost on the way fails it).
+- **Fold (Task 2).** After MAN, opposite corners must lie together: fold 1 succeeds when the four
+  corners pair up across a fold line (along the length or the width) with each pair closer than
+  ``corner_tolerance_m``; fold 2 when all four corners lie together; fold 3 when they still do and
+  the area halved again (``A_f / A_i`` within ``area_ratio_band``).
+- **Areas.** ``A_f`` is the top-view area after the fold. ``A_i`` is the area of the spread towel
+  (its rest shape) for the first fold — a towel that starts in the robots' hands or crumpled has
+  no meaningful area before it is spread — and the previous fold's ``A_f`` for the later ones.
+- **Spreading (Task 1).** MAN succeeds when every table edge has cloth hanging over it (all six
+  drops measurable) and the cloth covers the table top (``coverage_min``); the drops h1…h6 feed
+  the paper's quality formulas.
+- **Time.** From the segment's first robot motion to the end of its MAN phase.
+- **Forces.** Per robot, the norms of its wrist force readings (world axes) during MAN.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from clothlab.errors import RecordingError
+from clothlab.protocols.results import ForceStats, SegmentResult, TrialResult, resolve_phases
+from clothlab.protocols.tasks import get_protocol
+
+_PAIRINGS = (
+    (("-u-v", "-u+v"), ("+u-v", "+u+v")),  # the width folded in half
+    (("-u-v", "+u-v"), ("-u+v", "+u+v")),  # the length folded in half
+)
+
+
+@dataclass(frozen=True)
+class JudgeCfg:
+    """Tolerances of the success tests."""
+
+    corner_tolerance_m: float = 0.04
+    """Two corners "lie together" when closer than this [m]."""
+    area_ratio_band: tuple[float, float] = (0.35, 0.65)
+    """Fold 3: ``A_f / A_i`` must fall in this band [-]."""
+    coverage_min: float = 0.98
+    """Task 1: fraction of the table top the spread cloth must cover [-]."""
+
+
+def _phase_events(rec) -> dict[tuple[int, str], dict]:
+    out: dict[tuple[int, str], dict] = {}
+    for e in rec.events:
+        if e.kind in ("phase_start", "phase_end"):
+            key = (int(e.detail["segment"]), e.detail["phase"])
+            out.setdefault(key, {})[e.kind] = e
+    return out
+
+
+def _snapshot(rec, time_s: float) -> np.ndarray:
+    """The cloth snapshot taken at (or just after) ``time_s``."""
+    t = rec.snapshots_time_s
+    if not len(t):
+        raise RecordingError("the recording has no cloth snapshots")
+    i = int(np.clip(np.searchsorted(t, time_s - 1e-12), 0, len(t) - 1))
+    return np.asarray(rec.snapshots_positions[i], dtype=float)
+
+
+def _holding(event) -> int:
+    return sum(1 for n in event.detail.get("holding", {}).values() if n > 0)
+
+
+def _raw_phases(phases, events, seg: int) -> dict[str, bool | None]:
+    raw: dict[str, bool | None] = {}
+    man_start = events.get((seg, "MAN"), {}).get("phase_start")
+    for need, p in ((1, "GR1"), (2, "GR2")):
+        end = events.get((seg, p), {}).get("phase_end")
+        if p in phases and end is not None:
+            made = _holding(end) >= need
+            raw[p] = made and man_start is not None and _holding(man_start) >= need
+    return raw
+
+
+def _forces(rec, t0: float, t1: float, members) -> dict[str, ForceStats]:
+    t = rec.series["time_s"]
+    inside = (t >= t0) & (t <= t1)
+    out = {}
+    for m in members:
+        key = f"ft_force_world_{m}"
+        if key in rec.series and inside.any():
+            norm = np.linalg.norm(rec.series[key][inside], axis=1)
+            out[m] = ForceStats(float(norm.min()), float(norm.mean()), float(norm.max()))
+    return out
+
+
+def _corner_gaps(pos: np.ndarray, corners: dict[str, int]) -> list[float]:
+    """Per pairing, the larger of its two corner-pair distances [m]."""
+    return [
+        max(float(np.linalg.norm(pos[corners[a]] - pos[corners[b]])) for a, b in pairing)
+        for pairing in _PAIRINGS
+    ]
+
+
+def _fold_ok(seg: int, pos, corners, ratio, cfg: JudgeCfg) -> tuple[bool, str]:
+    tol = cfg.corner_tolerance_m
+    gaps = _corner_gaps(pos, corners)
+    if seg == 0:
+        ok = min(gaps) <= tol
+        return ok, f"corner pairs {min(gaps) * 100:.1f} cm apart (tolerance {tol * 100:.0f} cm)"
+    spread = max(gaps)
+    ok = spread <= tol
+    if seg == 2:
+        lo, hi = cfg.area_ratio_band
+        ok = ok and lo <= ratio <= hi
+    return ok, f"corners within {spread * 100:.1f} cm, area ratio {ratio:.2f}"
+
+
+def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
+    """Score one trial's recording (its meta names the task, start, strategy, seed)."""
+    from clothlab.cloth.measure.topview import visible_area_m2
+
+    cfg = cfg or JudgeCfg()
+    meta = rec.meta
+    spec = get_protocol(meta["task"])
+    events = _phase_events(rec)
+    corners, faces = meta["corners"], rec.final["faces"]
+    members = meta["members"]
+    segments, raws = [], []
+    area_prev = float(meta["cloth_area_m2"])
+    n_segments = spec.folds
+    existing = [spec.phases(meta["start"], i) for i in range(n_segments)]
+    for seg in range(n_segments):
+        raw = _raw_phases(existing[seg], events, seg)
+        man = events.get((seg, "MAN"), {})
+        meas, note, forces, time_s, quality = {}, [], {}, None, None
+        if "phase_end" in man:
+            t0, t1 = man["phase_start"].time_s, man["phase_end"].time_s
+            pos = _snapshot(rec, t1)
+            forces = _forces(rec, t0, t1, members)
+            seg_t0 = _seg_t0(events, seg)
+            moves = [e.time_s for e in rec.events if e.kind == "move" and e.time_s >= seg_t0]
+            time_s = (t1 - min(moves)) if moves else None
+            if spec.task == 2:
+                area = visible_area_m2(pos, faces, None)
+                ratio = area / area_prev
+                meas = {"area_before_m2": area_prev, "area_after_m2": area}
+                ok, why = _fold_ok(seg, pos, corners, ratio, cfg)
+                raw["MAN"] = ok
+                note.append(why)
+                quality = {"fold_error_percent": 200.0 * abs(ratio - 0.5)}
+                area_prev = area
+            else:
+                raw["MAN"], meas, quality, why = _spread(pos, faces, meta, cfg)
+                note.append(why)
+        else:
+            note.append("MAN not reached")
+        raws.append(raw)
+        segments.append((meas, quality, time_s, forces, tuple(note)))
+    resolved = resolve_phases(existing, raws)
+    out = []
+    for phases, (meas, quality, time_s, forces, note) in zip(resolved, segments, strict=True):
+        ok = phases["MAN"] == 1
+        out.append(SegmentResult(
+            phases=phases, measurements=meas, quality=quality if ok else None,
+            time_s=time_s if ok else None, forces=forces, notes=note,
+        ))  # fmt: skip
+    return TrialResult(
+        task=spec.name, object_name=meta["object"], start=meta["start"],
+        strategy=meta["strategy"], trial=int(meta["trial"]), seed=int(meta["seed"]),
+        segments=tuple(out), planned_grasps=meta.get("planned_grasps", {}),
+        wall_time_s=float(meta.get("wall_time_s", 0.0)),
+        sim_time_s=float(meta.get("sim_time_s", 0.0)),
+    )  # fmt: skip
+
+
+def _seg_t0(events, seg: int) -> float:
+    starts = [v["phase_start"].time_s for (s, _), v in events.items()
+              if s == seg and "phase_start" in v]  # fmt: skip
+    return min(starts) if starts else 0.0
+
+
+def _spread(pos, faces, meta, cfg: JudgeCfg):
+    """Task 1: success, drops, quality errors and a note from the spread cloth."""
+    from clothlab.cloth.measure.drops import drop_lengths
+    from clothlab.cloth.measure.topview import table_coverage
+    from clothlab.platform.table import TableCfg
+    from clothlab.protocols.quality import tablecloth_errors
+
+    table = TableCfg(**meta["table"])
+    drops = drop_lengths(pos, faces, table)
+    coverage = table_coverage(pos, faces, table)
+    meas = {k: (None if v is None else float(v)) for k, v in drops.items()}
+    ok = coverage >= cfg.coverage_min and all(v is not None for v in meas.values())
+    quality = None
+    if ok:
+        e = tablecloth_errors(meas, table.length_m, table.width_m, *meta["cloth_size_m"])
+        quality = {"rotation": e.rotation, "length": e.length, "width": e.width}
+    return ok, meas, quality, f"table covered {coverage * 100:.1f} %"

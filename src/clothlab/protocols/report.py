@@ -1,0 +1,82 @@
+"""Build a run's score sheets from what is on disk (``clothlab protocol report``).
+
+With ``rejudge=True`` every trial is scored again from its ``recording.h5`` alone (the judge is a
+pure function of the recording), so the sheets can be rebuilt — and checked — without the
+simulator; otherwise the trials' stored ``result.json`` files are used.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from clothlab.errors import ConfigError
+from clothlab.protocols.results import TrialResult
+
+
+def _trial_results(out: Path, trials: int, rejudge: bool) -> list[TrialResult]:
+    from clothlab.platform.recording import read_recording
+    from clothlab.protocols.judge import judge_trial
+    from clothlab.protocols.runner import RESULT_FILE, trial_dir
+
+    results = []
+    for k in range(1, trials + 1):
+        folder = trial_dir(out, k)
+        if rejudge and (folder / "recording.h5").exists() and (folder / RESULT_FILE).exists():
+            results.append(judge_trial(read_recording(folder / "recording.h5")))
+        elif (folder / RESULT_FILE).exists():
+            results.append(TrialResult.from_dict(json.loads((folder / RESULT_FILE).read_text())))
+    return results
+
+
+def load_run(out: Path) -> dict[str, Any]:
+    """The run's ``run.json`` (config, seeds, provenance)."""
+    from clothlab.protocols.runner import RUN_FILE
+
+    path = Path(out) / RUN_FILE
+    if not path.exists():
+        raise ConfigError(f"{out} is not a protocol run folder (no {RUN_FILE})")
+    return json.loads(path.read_text())
+
+
+def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
+    """The canonical score sheet of a run folder."""
+    from clothlab.cloth.objects import get_object
+    from clothlab.platform.table import TableCfg
+    from clothlab.protocols.runner import trial_files
+    from clothlab.protocols.sheet import build_sheet
+    from clothlab.protocols.strategies import get_strategy
+    from clothlab.protocols.tasks import get_protocol
+
+    out = Path(out)
+    run = load_run(out)
+    cfg = run["config"]
+    spec, obj = get_protocol(cfg["task"]), get_object(cfg["object_name"])
+    strategy = get_strategy(cfg["strategy"])
+    trials = _trial_results(out, int(cfg["trials"]), rejudge)
+    table = TableCfg()
+    return build_sheet(
+        spec,
+        object_name=cfg["object_name"],
+        object_size_m=(obj.length_m, obj.width_m),
+        table_size_m=(table.length_m, table.width_m, table.height_m),
+        start=cfg["start"],
+        strategy=cfg["strategy"],
+        team=strategy.team,
+        assumptions=strategy.assumptions,
+        new_assumptions=strategy.new_assumptions,
+        trials=trials,
+        config={**cfg, "seeds": run["seeds"]},
+        provenance=run["provenance"],
+        files={str(t.trial): trial_files(out, t.trial) for t in trials},
+    )
+
+
+def write_report(out: Path, rejudge: bool = True) -> dict[str, Any]:
+    """Build the sheet and write ``score_sheet.*`` into the run folder; returns the sheet."""
+    from clothlab.protocols.sheets import write_all
+
+    sheet = build_run_sheet(out, rejudge)
+    write_all(sheet, Path(out))
+    return sheet

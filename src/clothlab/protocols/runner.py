@@ -1,0 +1,253 @@
+"""The protocol runner: one sub-task × N trials → recordings, pictures, video and the score sheet.
+
+Layout of a run folder::
+
+    run.json                      the resolved run config, per-trial seeds, provenance
+    trials/trial_01/recording.h5  everything recorded (the score comes from this file alone)
+    trials/trial_01/result.json   the judged TrialResult (written last: marks the trial done)
+    trials/trial_01/fold_1.png …  top view after every MAN phase (each fold)
+    trials/trial_01/grasps.png    planned grasping points on the cloth
+    trials/trial_01/forces.png    wrist force norms over time, MAN shaded
+    trials/trial_01/video.mp4     top-camera video of the trial
+    score_sheet.{json,csv,md,html,xlsx}
+
+Resumable: a trial whose ``result.json`` exists is not run again, and every file is written
+atomically, so an interrupted run continues where it stopped and loses nothing finished.
+Trials can run in parallel processes (``workers``); their seeds do not depend on the order.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from clothlab.errors import ClothlabError, ConfigError
+from clothlab.validate import require_positive
+
+RUN_FILE = "run.json"
+RESULT_FILE = "result.json"
+
+
+@dataclass(frozen=True)
+class RunCfg:
+    """One sub-task's run."""
+
+    task: str
+    """Protocol (``towel``, ``tablecloth``)."""
+    start: str
+    """Start configuration."""
+    object_name: str
+    """Cloth object (registry name)."""
+    strategy: str
+    """Strategy (registry name)."""
+    trials: int = 5
+    """Number of trials (the benchmark's five by default) [-]."""
+    preset: str = "coarse"
+    """Cloth resolution preset (coarse runs on a laptop CPU)."""
+    seed: int = 0
+    """Run seed; trial ``k`` gets ``SeedSequence([seed, k])`` [-]."""
+    workers: int = 1
+    """Trials run in parallel processes [-]."""
+    video_every_s: float = 0.1
+    """Time between video frames [s]."""
+
+    def __post_init__(self) -> None:
+        from clothlab.cloth.objects import get_object
+        from clothlab.cloth.resolution import get_resolution
+        from clothlab.protocols.strategies import get_strategy
+        from clothlab.protocols.tasks import get_protocol
+
+        spec = get_protocol(self.task)
+        spec.check_start(self.start)
+        spec.check_object(self.object_name)
+        get_object(self.object_name)
+        get_resolution(self.preset)
+        strategy = get_strategy(self.strategy)
+        if self.task not in strategy.supports:
+            raise ConfigError(f"strategy {self.strategy!r} does not do task {self.task!r}")
+        require_positive("trials", self.trials)
+        require_positive("workers", self.workers)
+        if self.seed < 0:
+            raise ConfigError(f"seed must be >= 0, got {self.seed}")
+
+    def trial_seed(self, trial: int) -> int:
+        """The seed of trial ``trial`` (1-based)."""
+        return int(np.random.SeedSequence([self.seed, trial]).generate_state(1)[0])
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain-data form (``run.json``)."""
+        return dataclasses.asdict(self)
+
+
+def trial_dir(out: Path, trial: int) -> Path:
+    """The folder of trial ``trial`` (1-based)."""
+    return Path(out) / "trials" / f"trial_{trial:02d}"
+
+
+def _cloth_pose(world) -> tuple[np.ndarray, float]:
+    """The cloth's centre and yaw, as a calibrated camera would report it."""
+    q, c = world.positions(), world.mesh.corners
+    axis = q[c["+u-v"]] - q[c["-u-v"]]
+    return q.mean(axis=0), float(np.arctan2(axis[1], axis[0]))
+
+
+def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
+    """Run, record, judge and illustrate one trial; returns its result as a dict."""
+    from clothlab.cloth.objects import get_object
+    from clothlab.cloth.resolution import get_resolution
+    from clothlab.platform.recording import read_recording, write_recording
+    from clothlab.platform.scene import SceneCfg, SolverCfg
+    from clothlab.protocols.judge import judge_trial
+    from clothlab.protocols.media import VideoRecorder
+    from clothlab.protocols.setup import build_trial
+    from clothlab.protocols.strategies import get_strategy
+    from clothlab.protocols.strategy import Knowledge, TrialRun
+    from clothlab.protocols.tasks import get_protocol
+
+    wall0, seed = time.perf_counter(), cfg.trial_seed(trial)
+    spec, obj = get_protocol(cfg.task), get_object(cfg.object_name)
+    strategy = get_strategy(cfg.strategy)()
+    scene = SceneCfg(
+        cloth=obj,
+        resolution=get_resolution(cfg.preset),
+        team=strategy.team,
+        solver=SolverCfg(self_contact=True),
+    )  # layers of a fold lie on each other
+    ep, grasped = build_trial(scene, cfg.start, seed, np.random.default_rng(seed))
+    w = ep.world
+    t_start = w.time_s
+    video = VideoRecorder(cfg.video_every_s)
+    ep.on_frame.append(video)
+    knowledge = Knowledge(strategy.assumptions, w.cfg.table, obj, _cloth_pose(w))
+    run = TrialRun(ep, spec, cfg.start, knowledge, grasped)
+    try:
+        strategy.run(run)
+    except ClothlabError as error:  # a strategy's failure is a result, not a crash
+        ep.event("strategy_error", error=str(error)[:500])
+    ep.rec.add_snapshot(w.time_s + 2e-9, w.positions())
+    rec = ep.rec.finish()
+    rec.meta = {
+        "task": cfg.task, "object": cfg.object_name, "start": cfg.start,
+        "strategy": cfg.strategy, "trial": trial, "seed": seed, "preset": cfg.preset,
+        "team": strategy.team, "members": sorted(w.robots), "corners": dict(w.mesh.corners),
+        "cloth_area_m2": obj.length_m * obj.width_m, "cloth_size_m": [obj.length_m, obj.width_m],
+        "table": dataclasses.asdict(w.cfg.table),
+        "planned_grasps": {
+            k: list(v) for k, v in strategy.planned_grasps(cfg.task, cfg.start).items()
+        },
+        "sim_time_s": w.time_s - t_start, "wall_time_s": time.perf_counter() - wall0,
+    }  # fmt: skip
+    rec.final = {"positions": w.positions(), "faces": w.mesh.faces, "rest_uv": w.mesh.rest_uv}
+    folder = trial_dir(out, trial)
+    write_recording(folder / "recording.h5", rec)
+    rec = read_recording(folder / "recording.h5")  # score what is stored, as a report would
+    result = judge_trial(rec)
+    illustrate(rec, folder)
+    video.write(folder / "video.mp4")
+    from clothlab.platform.atomic import write_json_atomic
+
+    write_json_atomic(folder / RESULT_FILE, result.to_dict())
+    return result.to_dict()
+
+
+def illustrate(rec, folder: Path) -> None:
+    """The pictures of a trial, from its recording: fold snapshots, grasps, forces."""
+    from clothlab.platform.table import TableCfg
+    from clothlab.protocols.judge import _phase_events, _snapshot
+    from clothlab.protocols.media import forces_png, grasps_png, top_view_png
+
+    table, faces = TableCfg(**rec.meta["table"]), rec.final["faces"]
+    events = _phase_events(rec)
+    spans = []
+    for (seg, phase), ev in sorted(events.items()):
+        if phase == "MAN" and "phase_end" in ev:
+            spans.append((ev["phase_start"].time_s, ev["phase_end"].time_s))
+            top_view_png(folder / f"fold_{seg + 1}.png", _snapshot(rec, ev["phase_end"].time_s),
+                         faces, table)  # fmt: skip
+    top_view_png(folder / "final.png", rec.final["positions"], faces, table)
+    grasps_png(folder / "grasps.png", rec.final["rest_uv"], faces, rec.meta["planned_grasps"])
+    t = rec.series.get("time_s", np.zeros(0))
+    norms = {m: np.linalg.norm(rec.series[f"ft_force_world_{m}"], axis=1)
+             for m in rec.meta["members"] if f"ft_force_world_{m}" in rec.series}  # fmt: skip
+    if norms:
+        forces_png(folder / "forces.png", t, norms, spans)
+
+
+def trial_files(out: Path, trial: int) -> dict[str, Any]:
+    """Relative paths of a trial's files that exist (for the report)."""
+    folder, rel = trial_dir(out, trial), lambda p: str(p.relative_to(out))
+    files: dict[str, Any] = {"snapshots": [rel(p) for p in sorted(folder.glob("fold_*.png"))]}
+    for key, name in (
+        ("recording", "recording.h5"),
+        ("grasps", "grasps.png"),
+        ("forces", "forces.png"),
+        ("video", "video.mp4"),
+        ("final", "final.png"),
+    ):
+        if (folder / name).exists():
+            files[key] = rel(folder / name)  # fmt: skip
+    return files
+
+
+def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
+    from clothlab.platform.atomic import write_json_atomic
+    from clothlab.platform.provenance import provenance
+
+    path = out / RUN_FILE
+    if path.exists() and not overwrite:
+        old = json.loads(path.read_text())["config"]
+        same = {k: v for k, v in old.items() if k not in ("trials", "workers")}
+        now = {k: v for k, v in cfg.to_dict().items() if k not in ("trials", "workers")}
+        if same != now:
+            raise ConfigError(
+                f"{out} holds a run with another config ({old}); use another --out or --overwrite"
+            )
+        if old["trials"] >= cfg.trials:
+            return
+    seeds = {str(k): cfg.trial_seed(k) for k in range(1, cfg.trials + 1)}
+    write_json_atomic(path, {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance()})
+
+
+def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
+                progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:  # fmt: skip
+    """Run (or resume) every trial of a sub-task, then write its score sheets.
+
+    Returns:
+        The canonical score sheet.
+    """
+    import shutil
+
+    out = Path(out)
+    if overwrite and (out / "trials").exists():
+        shutil.rmtree(out / "trials")
+    _check_run_file(out, cfg, overwrite)
+    todo = [k for k in range(1, cfg.trials + 1) if not (trial_dir(out, k) / RESULT_FILE).exists()]
+    done = cfg.trials - len(todo)
+    if progress:
+        progress(done, cfg.trials)
+    if cfg.workers == 1 or len(todo) <= 1:
+        for k in todo:
+            run_trial(cfg, k, out)
+            done += 1
+            if progress:
+                progress(done, cfg.trials)
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(cfg.workers, mp_context=mp.get_context("spawn")) as pool:
+            for future in as_completed([pool.submit(run_trial, cfg, k, out) for k in todo]):
+                future.result()
+                done += 1
+                if progress:
+                    progress(done, cfg.trials)
+    from clothlab.protocols.report import write_report
+
+    return write_report(out, rejudge=False)

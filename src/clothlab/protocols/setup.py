@@ -1,0 +1,138 @@
+"""A trial's world in its start configuration, with the task's robot team in it.
+
+Cloth on the table (``ft``, ``fd``, ``cr``): the start procedure of :mod:`clothlab.cloth.settle`
+runs on the cloth alone (seeded), and the trial world — cloth, table and robots — starts from its
+settled state. Pre-grasped (``pg2``, ``pg1``): the robots hold the cloth from the start. The
+protocol places the grasped points — the two corners of a long edge (pg2), or one corner of it
+(pg1) — above the table's centre, high enough for the cloth to hang clear of it; the team's IK
+puts the hands there, the grippers close on the corners, and the cloth settles in the robots'
+hands before the trial's clock starts (``TrialSetup.settle_s``). Nothing of this setup counts as
+execution time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from clothlab.errors import ClothlabError
+from clothlab.validate import require_positive
+
+
+@dataclass(frozen=True)
+class TrialSetupCfg:
+    """How a trial's start configuration is set up with robots."""
+
+    hold_clearance_m: float = 0.08
+    """pg1/pg2: the hanging cloth's lowest point starts this far above the table top [m] ..."""
+    hold_height_max_m: float = 0.60
+    """... unless that puts the hold higher than this above the table top; then the cloth's
+    lower part lies on the table (the arms' reach bounds the hold) [m]."""
+    pg1_offset_m: float = 0.30
+    """pg1: the held corner is this far from the table's centre towards its robot [m]."""
+    settle_s: float = 0.5
+    """pg1/pg2: the robots hold still this long before the trial's clock starts [s]."""
+
+    def __post_init__(self) -> None:
+        require_positive("hold clearance", self.hold_clearance_m, "m")
+        require_positive("settle time", self.settle_s, "s")
+
+
+def pregrasp_corners(start: str, mesh) -> tuple[str, ...]:
+    """The corner names a pre-grasped start holds: a long edge's two corners (pg2), one (pg1)."""
+    long_edge = ("-u-v", "+u-v")  # the rectangle's u side is its length
+    return {"pg2": long_edge, "pg1": long_edge[:1]}.get(start, ())
+
+
+def _settled_cloth(scene, start: str, seed: int) -> np.ndarray:
+    from clothlab.cloth.settle import settle
+
+    result = settle(dataclasses.replace(scene, team=None), start, seed=seed)
+    if not result.ok:
+        raise ClothlabError(f"the {start} start did not settle: {result.end_reason}")
+    return result.world.positions()
+
+
+def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float) -> np.ndarray:
+    from clothlab.cloth.start import hanging
+
+    held = tuple(mesh.corners[c] for c in corners)
+    reach = float(np.ptp(mesh.rest_uv[:, 1]))  # the width hangs below a long edge
+    if len(held) == 1:
+        reach = float(np.linalg.norm(mesh.rest_uv - mesh.rest_uv[held[0]], axis=1).max())
+    height = min(reach + cfg.hold_clearance_m, cfg.hold_height_max_m)
+    x = -cfg.pg1_offset_m if len(held) == 1 else 0.0  # the "left" member holds a lone corner
+    top = np.array([x, 0.0, table.height_m + height])
+    x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    return hanging(mesh, held, top, x, y, table.height_m, thickness)
+
+
+def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None):
+    """The trial's :class:`~clothlab.robots.episode.Episode`, in its start configuration.
+
+    Args:
+        scene: The scene (cloth, resolution, table, ``team``).
+        start: Start configuration code.
+        seed: The trial's seed (the cloth's start procedure).
+        rng: The trial's generator (sensor noise).
+        cfg: Setup parameters.
+
+    Returns:
+        ``(episode, grasped)``: the episode, and member → corner name it holds (pre-grasped).
+    """
+    from clothlab.cloth.settle import cloth_mesh
+    from clothlab.platform.world import ClothWorld
+    from clothlab.robots.episode import Episode
+    from clothlab.robots.ik import IKSolver
+    from clothlab.robots.mjcf import build_team_model
+    from clothlab.robots.motion import TeamMotion
+
+    cfg = cfg or TrialSetupCfg()
+    mesh = cloth_mesh(scene)
+    corners = pregrasp_corners(start, mesh)
+    if corners:
+        pos = _hanging_from(mesh, corners, scene.table, cfg, scene.resolved_material.thickness_m)
+    else:
+        pos = _settled_cloth(scene, start, seed)
+    world = ClothWorld(scene, mesh, pos)
+    model = build_team_model(scene.team)
+    motion = TeamMotion(model, IKSolver(model))
+    grasped = _assign(world, [(c, pos[mesh.corners[c]]) for c in corners])
+    if grasped:
+        anchor = {m: pos[mesh.corners[c]] for m, c in grasped.items()}
+        result = motion.ik.solve({m: hand_pose(model, m, p) for m, p in anchor.items()},
+                                 q0=motion.qpos)  # fmt: skip
+        if not result.converged:
+            raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
+        motion.qpos = result.q.copy()
+    ep = Episode(world, motion, rng)
+    if grasped:
+        for m in grasped:
+            if not ep.close(m):
+                raise ClothlabError(f"{m}: the gripper caught nothing at the {start} hold")
+        ep.wait(cfg.settle_s)
+        ep.rec = type(ep.rec)()  # the trial's record starts now
+    return ep, grasped
+
+
+def _assign(world, points: list[tuple[str, np.ndarray]]) -> dict[str, str]:
+    """Member → the point nearest its base (each point to a different member)."""
+    out: dict[str, str] = {}
+    for name, p in points:
+        free = [(np.linalg.norm(p[:2] - np.asarray(m.base_xyz_m[:2])), k)
+                for k, m in world.robots.items() if k not in out]  # fmt: skip
+        out[min(free)[1]] = name
+    return out
+
+
+def hand_pose(model, prefix: str, position: np.ndarray):
+    """Tool pointing down, fingers closing across world y (they pinch cloth in an x–z plane)."""
+    from clothlab.robots.ik import Pose
+    from clothlab.robots.motion import tool_down_pose
+
+    member = model.member(prefix)
+    if member.spec.name.startswith("panda"):
+        return tool_down_pose(position, 1.0 if member.cfg.base_yaw_rad == 0.0 else -1.0)
+    return Pose(tuple(float(v) for v in position), None)

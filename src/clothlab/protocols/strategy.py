@@ -1,0 +1,159 @@
+"""The strategy interface: what a cloth-manipulation strategy sees, commands and declares.
+
+A strategy is scored exactly like the baselines: the runner builds the trial in its start
+configuration and hands the strategy a :class:`TrialRun`; the strategy runs the phases of every
+segment inside ``with run.phase(name, segment):`` blocks and commands the robots through
+``run.episode`` (``move``, ``move_path``, ``close``, ``open``, ``wait``). The protocol — not the
+strategy — judges each phase afterwards from the recording (:mod:`clothlab.protocols.judge`).
+
+What a strategy may know is what its declared assumptions allow (the six of each benchmark
+document): :class:`Knowledge` hands out the table's pose only under ``table_position``, the
+cloth's size only under ``cloth_dimensions``, the cloth's pose only under ``cloth_position``,
+and raises :class:`~clothlab.errors.AssumptionError` otherwise. Observations — the top-view
+image, the robots' tool poses, the wrist force/torque readings, whether a gripper holds
+something — are always available, as on the real robots. A strategy that reads the simulator's
+state by other means is not scored honestly; the baselines do not.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from clothlab.errors import AssumptionError
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the robots perceive at one instant."""
+
+    time_s: float
+    """Trial time [s]."""
+    top_view: np.ndarray
+    """``(H, W, 3)`` BGR image of the fixed top camera (+y up, +x right)."""
+    top_view_mpp: float
+    """Metres per pixel of the top view [m]."""
+    top_view_origin_m: tuple[float, float]
+    """World x, y of the outer corner of pixel (0, 0), the top-left one [m]."""
+    tool_positions_m: dict[str, np.ndarray]
+    """Member → tool centre point, world frame [m]."""
+    holding: dict[str, bool]
+    """Member → whether its gripper holds cloth (a gripper's width sensor tells)."""
+    wrist_force_world_N: dict[str, np.ndarray]
+    """Member → last wrist force reading, world axes [N]."""
+
+
+class Knowledge:
+    """The cloth and table facts a strategy may use, gated by its declared assumptions."""
+
+    def __init__(self, assumptions: frozenset[str], table, cloth, cloth_pose):
+        self._assumptions, self._table, self._cloth, self._pose = (
+            assumptions, table, cloth, cloth_pose,
+        )  # fmt: skip
+
+    def _need(self, key: str, what: str) -> None:
+        if key not in self._assumptions:
+            raise AssumptionError(
+                f"{what} needs the assumption {key!r}; declare it in the strategy's assumptions"
+            )
+
+    def table(self):
+        """The table's size and height (:class:`clothlab.platform.table.TableCfg`)."""
+        self._need("table_position", "the table's pose")
+        return self._table
+
+    def cloth_size_m(self) -> tuple[float, float]:
+        """The cloth's length and width [m]."""
+        self._need("cloth_dimensions", "the cloth's size")
+        return self._cloth.length_m, self._cloth.width_m
+
+    def cloth_pose(self) -> tuple[np.ndarray, float]:
+        """The cloth's centre [m] and yaw [rad] as laid out by the start configuration."""
+        self._need("cloth_position", "the cloth's pose")
+        return self._pose
+
+
+class Strategy(ABC):
+    """A strategy for one or more benchmark tasks (subclass, then register it)."""
+
+    name: ClassVar[str]
+    """Registry name."""
+    description: ClassVar[str]
+    """One line for ``protocol list``."""
+    team: ClassVar[str]
+    """The robot team it commands (:data:`clothlab.robots.mjcf.TEAMS`)."""
+    supports: ClassVar[dict[str, tuple[str, ...]]]
+    """Task → the start configurations it attempts."""
+    assumptions: ClassVar[frozenset[str]]
+    """Keys of the benchmark assumptions it uses (:class:`~clothlab.protocols.tasks.Assumption`)."""
+    new_assumptions: ClassVar[tuple[str, ...]] = ()
+    """Further assumptions, in words, with how they help."""
+
+    @abstractmethod
+    def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
+        """The planned grasping points: label → ``(a, b)``.
+
+        ``a`` and ``b`` are fractions of the cloth's length and width from its ``-u-v`` corner
+        (``(0, 0)`` and ``(1, 0)`` are the two corners of one long edge).
+        """
+
+    @abstractmethod
+    def run(self, trial: TrialRun) -> None:
+        """Execute every phase of the trial (failures are judged, not raised)."""
+
+
+class TrialRun:
+    """The strategy's handle on a running trial (see the module docstring).
+
+    Args:
+        episode: The robots and the cloth world.
+        spec: The task.
+        start: Start configuration code.
+        knowledge: What the strategy may know.
+        grasped: Member → corner it holds at the start (pre-grasped starts).
+    """
+
+    def __init__(self, episode, spec, start: str, knowledge: Knowledge, grasped: dict[str, str]):
+        self.episode, self.spec, self.start = episode, spec, start
+        self.knowledge, self.grasped = knowledge, dict(grasped)
+
+    def phases(self, segment: int) -> tuple[str, ...]:
+        """The phases segment ``segment`` has (0-based)."""
+        return self.spec.phases(self.start, segment)
+
+    @contextmanager
+    def phase(self, name: str, segment: int = 0):
+        """Mark a phase: its start and end go into the recording with a cloth snapshot each."""
+        ep = self.episode
+        ep.rec.add_snapshot(ep.world.time_s, ep.world.positions())
+        ep.event("phase_start", phase=name, segment=segment)
+        try:
+            yield
+        finally:
+            holding = {p: int(h.vertices.size) for p, h in ep.hands.items()}
+            ep.rec.add_snapshot(ep.world.time_s + 1e-9, ep.world.positions())
+            ep.event("phase_end", phase=name, segment=segment, holding=holding)
+
+    def observe(self) -> Observation:
+        """The robots' perception now."""
+        from clothlab.cloth.measure.topview import render_top_view
+
+        w, ep = self.episode.world, self.episode
+        view = render_top_view(w.positions(), w.mesh.faces, w.cfg.table)
+        last = ep.last_sample or {}
+        return Observation(
+            time_s=w.time_s,
+            top_view=view.image,
+            top_view_mpp=view.metres_per_pixel,
+            top_view_origin_m=view.origin_xy,
+            tool_positions_m={p: h.tool_pose()[0] for p, h in ep.hands.items()},
+            holding={p: bool(h.vertices.size) for p, h in ep.hands.items()},
+            wrist_force_world_N={
+                p: np.asarray(last.get(f"ft_force_world_{p}", np.zeros(3)), dtype=float)
+                for p in ep.hands
+            },
+        )  # fmt: skip

@@ -1,0 +1,30 @@
+"""``clothlab protocol``: list, run (the cheap idle strategy), errors."""
+
+import json
+
+from clothlab.cli.main import main
+
+
+def test_protocol_list_names_tasks_and_strategies(capsys):
+    assert main(["protocol", "list", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out["tasks"]) == {"tablecloth", "towel"}
+    assert {"towel-fold", "idle"} <= set(out["strategies"])
+    assert main(["protocol", "list"]) == 0
+    assert "towel-fold" in capsys.readouterr().out
+
+
+def test_protocol_run_writes_the_score_sheets(tmp_path, capsys):
+    args = ["protocol", "run", "towel", "--start", "pg1", "--object", "towel-small",
+            "--strategy", "idle", "--trials", "1", "--quiet", "--out", str(tmp_path)]  # fmt: skip
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "score_sheet.html" in out and "GR2 0 %" in out
+    sheet = json.loads((tmp_path / "score_sheet.json").read_text())
+    assert sheet["start"] == "pg1" and sheet["trials"][0]["segments"][0]["phases"]["GR1"] is None
+
+
+def test_protocol_run_refuses_a_start_the_task_lacks(tmp_path, capsys):
+    assert main(["protocol", "run", "towel", "--start", "fd", "--out", str(tmp_path)]) == 2
+    assert "pg2, pg1, ft, cr" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing written

@@ -1,0 +1,82 @@
+"""The runner: resumable after interruption, seeded per trial, reports rebuilt from recordings."""
+
+import json
+
+import pytest
+
+from clothlab.cli.main import main
+from clothlab.errors import ConfigError
+from clothlab.protocols.runner import RESULT_FILE, RunCfg, run_subtask, trial_dir
+
+
+def _cfg(trials, workers=1):
+    return RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
+                  trials=trials, workers=workers)  # fmt: skip
+
+
+def _stable(result):  # everything but the wall time is determined by the seed
+    return {k: v for k, v in result.items() if k != "wall_time_s"}
+
+
+@pytest.fixture(scope="module")
+def interrupted_then_resumed(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+
+    def stop_after_two(done, total):
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_subtask(_cfg(5), out, progress=stop_after_two)
+    first = {k: (trial_dir(out, k) / RESULT_FILE).stat().st_mtime_ns for k in (1, 2)}
+    assert not (trial_dir(out, 3) / RESULT_FILE).exists()
+    sheet = run_subtask(_cfg(5, workers=2), out)
+    return out, first, sheet
+
+
+def test_an_interrupted_run_resumes_and_finishes_without_redoing_trials(interrupted_then_resumed):
+    out, first, sheet = interrupted_then_resumed
+    assert [t["trial"] for t in sheet["trials"]] == [1, 2, 3, 4, 5]
+    for k, mtime in first.items():  # finished trials were kept, not run again
+        assert (trial_dir(out, k) / RESULT_FILE).stat().st_mtime_ns == mtime
+    assert len(set(sheet["seeds"])) == 5
+    for name in ("json", "csv", "md", "html", "xlsx"):
+        assert (out / f"score_sheet.{name}").exists()
+    folder = trial_dir(out, 3)
+    for name in ("recording.h5", "video.mp4", "final.png", "grasps.png", "forces.png"):
+        assert (folder / name).exists(), name
+
+
+def test_the_same_seed_gives_the_same_trial(interrupted_then_resumed, tmp_path):
+    _, _, sheet = interrupted_then_resumed
+    again = run_subtask(_cfg(1), tmp_path)  # trial 1 alone, in another folder
+    assert _stable(again["trials"][0]) == _stable(sheet["trials"][0])
+
+
+def test_report_rebuilds_the_score_sheet_exactly_from_the_recordings(interrupted_then_resumed):
+    out, _, _ = interrupted_then_resumed
+    before = (out / "score_sheet.json").read_text()
+    assert main(["protocol", "report", str(out)]) == 0
+    assert json.loads((out / "score_sheet.json").read_text()) == json.loads(before)
+
+
+def test_an_idle_strategy_fails_every_phase(interrupted_then_resumed):
+    _, _, sheet = interrupted_then_resumed
+    seg = sheet["summary"]["segments"][0]
+    assert seg["success_rate"]["MAN"] == 0.0 and seg["time_s"]["mean"] is None
+
+
+def test_a_run_folder_of_another_config_is_refused(interrupted_then_resumed):
+    out, _, _ = interrupted_then_resumed
+    other = RunCfg(task="towel", start="pg2", object_name="towel-big", strategy="idle", trials=1)
+    with pytest.raises(ConfigError, match="another config"):
+        run_subtask(other, out)
+
+
+def test_bad_run_configs_are_refused_with_the_choices():
+    with pytest.raises(ConfigError, match="pg2, pg1, ft, cr"):
+        RunCfg(task="towel", start="fd", object_name="towel-small", strategy="idle")
+    with pytest.raises(ConfigError, match="towel-big, towel-small"):
+        RunCfg(task="towel", start="pg2", object_name="tablecloth", strategy="idle")
+    with pytest.raises(ConfigError, match="cannot import"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="nowhere:Nothing")
