@@ -81,6 +81,10 @@ class EquilibriumCfg:
     """Proximal term ``m ω²`` added to the stiffness [1/s]: regularises the zero-stiffness
     modes of a hanging cloth (rotation about a single held point); small against the cloth's
     stiffness, so it barely slows convergence."""
+    projected: bool = True
+    """Newton steps use the projected stiffness (each element's Hessian clamped to positive
+    semi-definite, :class:`~clothlab.platform.stiffness.StiffnessFD`): robust where the cloth
+    is compressed, buckled or hanging slack, where the exact matrix is indefinite."""
     support_distance_m: float = 1.5
     """A vertex within this many cloth thicknesses of the table top or floor is supported."""
     friction_passes: int = 4
@@ -193,7 +197,7 @@ class EquilibriumSolver:
         only raises the damping, a new friction pass) costs nothing.
         """
         if self._jac is None or not np.array_equal(self._jac[0], positions):
-            self._jac = (positions.copy(), self._stiffness(positions))
+            self._jac = (positions.copy(), self._stiffness(positions, self.cfg.projected))
         return self._jac[1]
 
     def solve(

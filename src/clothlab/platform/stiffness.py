@@ -158,6 +158,16 @@ def _block_entries(elems: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (3 * va + c).ravel(), (3 * vb + d).ravel()
 
 
+def _project_blocks(cols: np.ndarray) -> np.ndarray:
+    """Element Jacobian columns ``[e, a, b, d, c]`` with each element's Hessian made PSD."""
+    n, k = cols.shape[0], cols.shape[1]
+    jac = cols.transpose(0, 1, 4, 2, 3).reshape(n, 3 * k, 3 * k).astype(np.float64)
+    hess = -0.5 * (jac + jac.transpose(0, 2, 1))  # energy Hessian, symmetrised
+    lam, vec = np.linalg.eigh(hess)
+    hess = np.einsum("eij,ej,ekj->eik", vec, np.maximum(lam, 0.0), vec)
+    return (-hess).reshape(n, k, 3, k, 3).transpose(0, 1, 3, 4, 2)
+
+
 class StiffnessFD:
     """Assembles the elastic stiffness of a finalised Newton cloth model (see the module docs).
 
@@ -197,8 +207,15 @@ class StiffnessFD:
             raise SimulationError("internal: the stiffness pattern lost entries")  # keys: row-major
         self.copies = copies
 
-    def __call__(self, positions: np.ndarray):
-        """Sparse CSR ``(3N, 3N)`` Jacobian of the elastic forces at ``positions`` [N/m]."""
+    def __call__(self, positions: np.ndarray, project: bool = False):
+        """Sparse CSR ``(3N, 3N)`` Jacobian of the elastic forces at ``positions`` [N/m].
+
+        Args:
+            positions: ``(N, 3)`` vertex positions [m].
+            project: Make every element's energy Hessian positive semi-definite first (clamp
+                its negative eigenvalues to zero): the "projected Newton" matrix, whose steps go
+                downhill in energy even where the cloth is compressed or buckled.
+        """
         m, dev, h = self._m, self._device, self._h
         self._x.assign(np.asarray(positions, dtype=np.float32))
         wp.launch(
@@ -219,7 +236,10 @@ class StiffnessFD:
                         m.edge_rest_angle, m.edge_rest_length, m.edge_bending_properties],
                 outputs=[self._edge_out], device=dev,
             )  # fmt: skip
-        vals = np.concatenate([self._tri_out.numpy().ravel(), self._edge_out.numpy().ravel()])
+        blocks = [self._tri_out.numpy(), self._edge_out.numpy()]
+        if project:
+            blocks = [_project_blocks(b) for b in blocks]
+        vals = np.concatenate([b.ravel() for b in blocks])
         out = self._pattern.copy()
         out.data = np.bincount(self._slot, weights=vals.astype(np.float64),
                                minlength=out.data.size)  # fmt: skip

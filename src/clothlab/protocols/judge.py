@@ -19,7 +19,8 @@ Rules (SPEC §3, with the simulator's exact observables):
   drops measurable) and the cloth covers the table top (``coverage_min``); the drops h1…h6 feed
   the paper's quality formulas.
 - **Time.** From the segment's first robot motion to the end of its MAN phase.
-- **Forces.** Per robot, the norms of its wrist force readings (world axes) during MAN.
+- **Forces.** Per robot, the norms of its wrist force readings (world axes) during MAN, over the
+  samples whose force solve converged (``force_converged``); the fraction used is kept.
 """
 
 from __future__ import annotations
@@ -83,16 +84,22 @@ def _raw_phases(phases, events, seg: int) -> dict[str, bool | None]:
     return raw
 
 
-def _forces(rec, t0: float, t1: float, members) -> dict[str, ForceStats]:
+def _forces(rec, t0: float, t1: float, members) -> tuple[dict[str, ForceStats], list[str]]:
+    """Per robot, force-norm statistics over the MAN samples whose force solve converged."""
     t = rec.series["time_s"]
     inside = (t >= t0) & (t <= t1)
-    out = {}
+    ok = np.asarray(rec.series.get("force_converged", np.ones_like(t, dtype=bool)), dtype=bool)
+    used = inside & ok
+    out, notes = {}, []
+    fraction = float(used.sum() / max(inside.sum(), 1))
+    if inside.any() and fraction < 1.0:
+        notes.append(f"forces from the {fraction * 100:.0f} % of MAN samples whose solve converged")
     for m in members:
         key = f"ft_force_world_{m}"
-        if key in rec.series and inside.any():
-            norm = np.linalg.norm(rec.series[key][inside], axis=1)
-            out[m] = ForceStats(float(norm.min()), float(norm.mean()), float(norm.max()))
-    return out
+        if key in rec.series and used.any():
+            norm = np.linalg.norm(rec.series[key][used], axis=1)
+            out[m] = ForceStats(float(norm.min()), float(norm.mean()), float(norm.max()), fraction)
+    return out, notes
 
 
 def _corner_gaps(pos: np.ndarray, corners: dict[str, int]) -> list[float]:
@@ -138,7 +145,8 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
         if "phase_end" in man:
             t0, t1 = man["phase_start"].time_s, man["phase_end"].time_s
             pos = _snapshot(rec, t1)
-            forces = _forces(rec, t0, t1, members)
+            forces, force_notes = _forces(rec, t0, t1, members)
+            note.extend(force_notes)
             seg_t0 = _seg_t0(events, seg)
             moves = [e.time_s for e in rec.events if e.kind == "move" and e.time_s >= seg_t0]
             time_s = (t1 - min(moves)) if moves else None

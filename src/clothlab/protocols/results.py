@@ -28,10 +28,13 @@ class ForceStats:
     min_N: float
     avg_N: float
     max_N: float
+    converged_fraction: float = 1.0
+    """Fraction of the MAN samples the statistics use: those whose force solve converged [-]."""
 
     def to_dict(self) -> dict[str, float]:
         """Plain-data form."""
-        return {"min_N": self.min_N, "avg_N": self.avg_N, "max_N": self.max_N}
+        return {"min_N": self.min_N, "avg_N": self.avg_N, "max_N": self.max_N,
+                "converged_fraction": self.converged_fraction}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -65,7 +68,7 @@ class SegmentResult:
             return None
         f = list(self.forces.values())
         return ForceStats(min(s.min_N for s in f), sum(s.avg_N for s in f) / len(f),
-                          max(s.max_N for s in f))  # fmt: skip
+                          max(s.max_N for s in f), min(s.converged_fraction for s in f))  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-data form (``score_sheet.json``)."""

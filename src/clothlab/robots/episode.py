@@ -68,7 +68,8 @@ class Episode:
         self.equilibrium = EquilibriumSolver(world)
         self.rec = Recording()
         self.last_eq = None
-        self._last_motion = None  # (time, velocities) at the last solve
+        self._v_before = None  # cloth velocities before the last frame's step
+        self._v_now = world.velocities()  # and after it
         self.last_sample: dict | None = None  # the last control tick's readings
         self.on_frame: list = []  # callables(episode) run after every frame (video, progress)
         self.joint_torque = joint_torque or JointTorqueCfg()
@@ -143,7 +144,9 @@ class Episode:
     def _frame(self) -> None:
         for hand in self.hands.values():
             hand.follow()
+        self._v_before = self._v_now
         self.world.step_frame()
+        self._v_now = self.world.velocities()
         self._sense()
         for callback in self.on_frame:
             callback(self)
@@ -174,20 +177,19 @@ class Episode:
             self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self.last_sample)
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
-        """The cloth's velocities and its mean accelerations since the last solve.
+        """The velocities the last step started from, and the step's accelerations.
 
-        The wrist then reads the dynamic load (the cloth's weight, drag and inertia ``m a``), not
-        only the static one; the mean over the solve interval keeps the frame-to-frame jitter of
-        the simulated velocities out of it.
+        VBD's implicit step satisfies ``m (v₊ − v) / Δt = f(x₊) + m g − c m v`` at convergence
+        (``v`` the velocity it started from, ``v₊`` the one it produced, drag explicit in ``v``).
+        Handing the solve that very acceleration and drag makes the simulated state its solution
+        up to VBD's unconverged residual, so the solve converges in a few iterations and the
+        wrist reads the dynamic load (weight, drag, inertia), not only the static one. With
+        several substeps per frame it is the frame's mean acceleration.
         """
-        w, v = self.world, self.world.velocities()
-        if self._last_motion is None or w.time_s <= self._last_motion[0]:
-            a = np.zeros_like(v)
-        else:
-            t0, v0 = self._last_motion
-            a = (v - v0) / (w.time_s - t0)
-        self._last_motion = (w.time_s, v)
-        return v, a
+        w, v = self.world, self._v_now
+        if self._v_before is None:
+            return v, np.zeros_like(v)
+        return self._v_before, (v - self._v_before) / w.clock.frame_dt_s
 
     def _tick(self, truth: dict, eq) -> dict:
         """One control tick's readings of every hand's sensors from the frame's true wrenches."""

@@ -5,7 +5,7 @@ the spreading, or the fold), ``GR1, GR2, MAN`` (1, 0, blank where the start has 
 every measurement key of the sheet (drops ``h1`` … ``h6`` [m], or ``area_before_m2``,
 ``area_after_m2`` [m²]), ``quality_<key>`` for every quality function (``rotation``,
 ``length``, ``width`` as fractions, or ``fold_error_percent`` in percent), ``time_s``,
-``force_min_N, force_avg_N, force_max_N`` (over all robots), ``force_<robot>_{min,avg,max}_N``
+``force_min_N, force_avg_N, force_max_N, force_converged_fraction`` (over all robots), ``force_<robot>_{min,avg,max}_N``
 per robot, ``notes`` (joined by ``; ``). Blank cells are values that do not exist (``None`` in
 ``score_sheet.json``). Floats are written with Python's ``repr`` (round-trip exact).
 """
@@ -23,7 +23,7 @@ from clothlab.protocols.sheets.format import ordered_keys, quality_keys
 from clothlab.protocols.tasks import PHASES, get_protocol
 
 _IDENTITY = ("task", "object", "object_code", "start", "strategy", "trial", "seed", "segment")
-_FORCE_STATS = ("min_N", "avg_N", "max_N")
+_FORCE_STATS = ("min_N", "avg_N", "max_N", "converged_fraction")
 
 
 def _segments(sheet: dict[str, Any]) -> list[tuple[dict[str, Any], int, dict[str, Any]]]:
