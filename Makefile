@@ -15,7 +15,7 @@ $(STAMP): requirements.lock pyproject.toml
 
 install: $(STAMP) ## create .venv and install the pinned dependencies and clothlab
 
-demo: install ## settle the big towel in every start configuration (CPU, coarse) and say where
+demo: install ## a short protocol suite and every start configuration (CPU, coarse); says where
 	$(BIN)/clothlab demo --out $(OUT)
 
 test: install ## the fast test suite (what CI runs)
@@ -24,8 +24,10 @@ test: install ## the fast test suite (what CI runs)
 test-all: install ## everything but GPU tests, the slow ones included
 	$(BIN)/python -m pytest -m "not gpu"
 
-bench: install ## cloth throughput on this machine; results under benchmarks/results/
+bench: install ## cloth throughput, held-cloth sensing, control cost; results under benchmarks/results/
 	$(BIN)/python benchmarks/cloth_throughput.py
+	$(BIN)/python benchmarks/held_towel_sensing.py
+	$(BIN)/python benchmarks/control_tick.py
 
 lint: install
 	$(BIN)/ruff check src tests benchmarks

@@ -88,8 +88,16 @@ def test_settle_refuses_bad_input_and_writes_nothing(tmp_path, capsys, args, mes
 
 
 def test_demo_subset_and_resume(tmp_path, capsys):
-    argv = ["demo", "--out", str(tmp_path), "--starts", "ft"]
+    argv = ["demo", "--out", str(tmp_path), "--starts", "ft", "--no-protocol"]
     assert main(argv) == 0
     assert (tmp_path / "towel-big-ft" / "metrics.json").exists()
     assert main(argv) == 0
     assert "skipped" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_demo_runs_the_protocol_suite_and_points_at_its_score_sheet(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path), "--starts", "ft"]) == 0
+    out = capsys.readouterr().out
+    sheet = tmp_path / "protocol-towel-pg2-towel-small" / "score_sheet.html"
+    assert sheet.exists() and f"score sheet: {sheet.resolve()}" in out

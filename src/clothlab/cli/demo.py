@@ -1,7 +1,10 @@
 """``clothlab demo``: the main job on CPU defaults.
 
-For now: every start configuration of the big towel, settled on the coarse preset (the protocol
-suite replaces it). Finished configurations are skipped on a re-run.
+A short protocol suite — the towel-folding baseline from pg2 on the small towel, one trial,
+coarse preset — whose score sheet (HTML, JSON, CSV, Markdown, the official .xlsx) it points to,
+then every start configuration of the big towel settled on the coarse preset. Finished trials
+and configurations are skipped on a re-run. (The tablecloth sub-task joins the suite with its
+baseline.)
 """
 
 from __future__ import annotations
@@ -11,17 +14,21 @@ from pathlib import Path
 
 DEMO_OBJECT = "towel-big"
 DEMO_STARTS = ("ft", "fd", "cr", "pg1", "pg2")
+#: (task, start, object, strategy, trials) of the demo's protocol suite.
+DEMO_SUITE = (("towel", "pg2", "towel-small", "towel-fold", 1),)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``demo`` command."""
     p = sub.add_parser(
         "demo",
-        help="settle the big towel in every start configuration (coarse, CPU)",
-        description="Settle the big towel in each start configuration of the benchmark on the "
-        "coarse preset and write one output folder per configuration. Configurations whose "
-        "outputs exist already are skipped, so an interrupted demo resumes.",
+        help="a short protocol suite and every start configuration (coarse, CPU)",
+        description="Runs the towel-folding baseline from pg2 (small towel, one trial) and "
+        "writes its score sheets, then settles the big towel in each start configuration of "
+        "the benchmark on the coarse preset (one output folder each). Finished trials and "
+        "configurations are skipped, so an interrupted demo resumes.",
     )
+    p.add_argument("--no-protocol", action="store_true", help="skip the protocol suite")
     p.add_argument("--out", default="out/demo", metavar="DIR", help="output folder")
     p.add_argument("--starts", default=",".join(DEMO_STARTS), help="comma-separated subset")
     p.add_argument("--preset", default="coarse", help="resolution preset (default: coarse)")
@@ -34,6 +41,7 @@ def run(args: argparse.Namespace) -> int:
     from clothlab.cloth.job import OUTPUT_FILES, make_job, run_job
 
     out = Path(args.out)
+    sheets = [] if args.no_protocol else _protocol_suite(out, args.preset)
     starts = [s.strip() for s in args.starts.split(",") if s.strip()]
     jobs = [
         make_job(
@@ -67,4 +75,23 @@ def run(args: argparse.Namespace) -> int:
             f"{m['sim_time_s']:6.2f} {m['wall_time_s']:7.1f}"
         )
     print(f"\noutputs: {out.resolve()}/<object>-<start>/ (recording.h5, top.png, metrics.json)")
+    for path in sheets:
+        print(f"score sheet: {path.resolve()}")
     return 0
+
+
+def _protocol_suite(out: Path, preset: str) -> list[Path]:
+    """Run the demo's sub-tasks (resuming); returns their HTML score sheets."""
+    from clothlab.protocols.runner import RunCfg, run_subtask
+
+    paths = []
+    for task, start, obj, strategy, trials in DEMO_SUITE:
+        folder = out / f"protocol-{task}-{start}-{obj}"
+        cfg = RunCfg(task=task, start=start, object_name=obj, strategy=strategy, trials=trials,
+                     preset=preset)  # fmt: skip
+        print(f"{task} {start} ({obj}, {strategy}): {trials} trial(s) ...", flush=True)
+        sheet = run_subtask(cfg, folder)
+        man = sheet["summary"]["segments"][0]["success_rate"]["MAN"]
+        print(f"  first MAN phase: {man * 100:.0f} % of trials", flush=True)
+        paths.append(folder / "score_sheet.html")
+    return paths

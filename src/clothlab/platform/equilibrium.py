@@ -68,16 +68,23 @@ def _elastic_forces(
 class EquilibriumCfg:
     """Settings of the equilibrium solve."""
 
-    iterations: int = 16
+    iterations: int = 32
     """Most Newton iterations, rejected steps included [-]."""
     max_step_m: float = 0.01
-    """Largest move of one vertex in one Newton step [m] (a trust region)."""
+    """Largest move of one vertex in one Newton step [m]: the trust region's largest radius."""
+    first_step_m: float = 0.002
+    """The trust region's first radius [m]; it doubles after a step that lowered the residual
+    (up to ``max_step_m``) and halves after one that did not."""
     balance_tolerance: float = 0.01
     """Converged when the free vertices' residuals sum to less than this fraction of the cloth's
     weight (the force balance of the cloth then closes to that fraction) [-]."""
     fd_step_m: float = 1e-5
     """Finite-difference step of the stiffness assembly [m] (positions are float32)."""
-    proximal_rate_per_s: float = 1.0
+    reject_damping: float = 3.0
+    """A rejected step multiplies the damping by this [-] ..."""
+    reject_shrink: float = 0.5
+    """... and the trust radius by this [-]."""
+    proximal_rate_per_s: float = 10.0
     """Proximal term ``m ω²`` added to the stiffness [1/s]: regularises the zero-stiffness
     modes of a hanging cloth (rotation about a single held point); small against the cloth's
     stiffness, so it barely slows convergence."""
@@ -96,6 +103,7 @@ class EquilibriumCfg:
         require_positive("finite-difference step", self.fd_step_m, "m")
         require_positive("proximal rate", self.proximal_rate_per_s, "1/s")
         require_positive("max step", self.max_step_m, "m")
+        require_positive("first step", self.first_step_m, "m")
         require_positive("support distance", self.support_distance_m)
 
 
@@ -259,29 +267,35 @@ class EquilibriumSolver:
         return self._result(x, x_sim, r, friction, groups, fixed, balance, weight, it)
 
     def _converge(self, x, fixed, external, reuse):
-        """Damped Newton (Levenberg–Marquardt) iterations on the free degrees of freedom.
+        """Damped Newton iterations in a trust region, on the free degrees of freedom.
 
-        A step is kept only if it lowers the free residual. A rejected step from a reused (stale)
-        factorisation is retried with a fresh stiffness; a rejected fresh step grows the damping
-        tenfold (towards small gradient steps). Steps are capped at
-        ``max_step_m`` per vertex, so a compressed, indefinite region cannot throw the solve far.
+        A step is kept only if it lowers the free residual. Each step is capped at the trust
+        radius per vertex, which doubles after a kept step (up to ``max_step_m``) and halves
+        after a rejected one; a rejected step also triples the damping (towards small gradient
+        steps), and one from a reused (stale) factorisation is first retried with a fresh
+        stiffness. The soft modes of a hanging cloth (swinging, bending) make the full Newton
+        step long and poor; short steps that grow while they work converge where a fixed 1 cm
+        cap stalled (measured: a carried towel's solve from a 1.6 N to a 0.007 N balance error).
         """
         free, weight = ~fixed.ravel(), float(np.abs(self._weight[:, 2]).sum())
         r = self.elastic_forces(x) + external
         norm, damping, refactor = _norm(r, fixed), self.cfg.proximal_rate_per_s**2, not reuse
+        radius = self.cfg.first_step_m
         for it in range(self.cfg.iterations + 1):
             balance = float(np.linalg.norm(np.where(fixed, 0.0, r).sum(axis=0)))
             if balance <= self.cfg.balance_tolerance * weight or it == self.cfg.iterations:
                 break
-            x_try = self._newton_step(x, r, free, refactor, damping)
+            x_try = self._newton_step(x, r, free, refactor, damping, radius)
             r_try = self.elastic_forces(x_try) + external
             if (norm_try := _norm(r_try, fixed)) < norm:
                 x, r, norm = x_try, r_try, norm_try
                 damping, refactor = max(damping / 3.0, self.cfg.proximal_rate_per_s**2), False
-            elif not refactor:  # a stale factorisation: refresh it before damping more
+                radius = min(2.0 * radius, self.cfg.max_step_m)
+            elif not refactor:  # a stale factorisation: refresh it before shrinking
                 refactor = True
             else:
-                damping, refactor = damping * 10.0, True
+                damping *= self.cfg.reject_damping
+                radius *= self.cfg.reject_shrink
         return x, r, it, balance
 
     def _slide(self, sup, r, fixed, friction) -> bool:
@@ -314,8 +328,9 @@ class EquilibriumSolver:
         return bool(outside.any() or lift.size)
 
     def _newton_step(
-        self, x: np.ndarray, r: np.ndarray, free: np.ndarray, refactor: bool, damping: float
-    ) -> np.ndarray:
+        self, x: np.ndarray, r: np.ndarray, free: np.ndarray, refactor: bool, damping: float,
+        radius: float,
+    ) -> np.ndarray:  # fmt: skip
         from scipy import sparse
         from scipy.sparse.linalg import splu
 
@@ -325,8 +340,8 @@ class EquilibriumSolver:
             self._lu, self._lu_damping = splu((-jac + sparse.diags(mass)).tocsc()), damping
         delta = self._lu.solve(r.ravel()[free])
         biggest = np.abs(delta).max(initial=0.0)
-        if biggest > self.cfg.max_step_m:
-            delta *= self.cfg.max_step_m / biggest
+        if biggest > radius:
+            delta *= radius / biggest
         step = x.ravel().copy()
         step[free] += delta
         return step.reshape(-1, 3)

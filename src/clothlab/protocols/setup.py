@@ -32,6 +32,11 @@ class TrialSetupCfg:
     lower part lies on the table (the arms' reach bounds the hold) [m]."""
     pg1_offset_m: float = 0.30
     """pg1: the held corner is this far from the table's centre towards its robot [m]."""
+    hold_jitter_m: float = 0.02
+    """pg1/pg2: seeded random offset of the hold in x and y, within ± this [m] ..."""
+    hold_yaw_jitter_rad: float = 0.05
+    """... and of the held edge's heading about z, within ± this [rad] (trials differ as real
+    hand-overs do)."""
     settle_s: float = 0.5
     """pg1/pg2: the robots hold still this long before the trial's clock starts [s]."""
 
@@ -55,7 +60,7 @@ def _settled_cloth(scene, start: str, seed: int) -> np.ndarray:
     return result.world.positions()
 
 
-def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float) -> np.ndarray:
+def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float, rng) -> np.ndarray:
     from clothlab.cloth.start import hanging
 
     held = tuple(mesh.corners[c] for c in corners)
@@ -64,9 +69,12 @@ def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float) ->
         reach = float(np.linalg.norm(mesh.rest_uv - mesh.rest_uv[held[0]], axis=1).max())
     height = min(reach + cfg.hold_clearance_m, cfg.hold_height_max_m)
     x = -cfg.pg1_offset_m if len(held) == 1 else 0.0  # the "left" member holds a lone corner
-    top = np.array([x, 0.0, table.height_m + height])
-    x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
-    return hanging(mesh, held, top, x, y, table.height_m, thickness)
+    dx, dy = rng.uniform(-cfg.hold_jitter_m, cfg.hold_jitter_m, size=2)
+    yaw = rng.uniform(-cfg.hold_yaw_jitter_rad, cfg.hold_yaw_jitter_rad)
+    top = np.array([x + dx, dy, table.height_m + height])
+    across = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    away = np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    return hanging(mesh, held, top, across, away, table.height_m, thickness)
 
 
 def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None):
@@ -93,7 +101,8 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     mesh = cloth_mesh(scene)
     corners = pregrasp_corners(start, mesh)
     if corners:
-        pos = _hanging_from(mesh, corners, scene.table, cfg, scene.resolved_material.thickness_m)
+        thickness = scene.resolved_material.thickness_m
+        pos = _hanging_from(mesh, corners, scene.table, cfg, thickness, np.random.default_rng(seed))
     else:
         pos = _settled_cloth(scene, start, seed)
     world = ClothWorld(scene, mesh, pos)

@@ -1,0 +1,35 @@
+"""Every registered strategy runs one trial of each sub-task it attempts (coarse preset)."""
+
+import pytest
+
+from clothlab.protocols.runner import RunCfg, run_trial
+from clothlab.protocols.strategies import strategies
+from clothlab.protocols.tasks import get_protocol
+
+CASES = [
+    (name, task, start)
+    for name, cls in sorted(strategies().items())
+    for task, starts in cls.supports.items()
+    for start in starts
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("strategy", "task", "start"), CASES)
+def test_strategy_runs_a_trial_of_each_of_its_subtasks(strategy, task, start, tmp_path):
+    spec = get_protocol(task)
+    cfg = RunCfg(task=task, start=start, object_name=spec.objects[-1], strategy=strategy,
+                 trials=1)  # fmt: skip
+    result = run_trial(cfg, 1, tmp_path)
+    assert len(result["segments"]) == spec.folds
+    for seg, phases in zip(result["segments"], (spec.phases(start, i) for i in range(spec.folds))):
+        assert {p for p, v in seg["phases"].items() if v is not None} == set(phases)
+
+
+@pytest.mark.slow
+def test_the_folding_baseline_folds_the_small_towel_from_pg2(tmp_path):
+    cfg = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="towel-fold",
+                 trials=1)  # fmt: skip
+    seg = run_trial(cfg, 1, tmp_path)["segments"][0]
+    assert seg["phases"]["MAN"] == 1, seg["notes"]
+    assert seg["quality"]["fold_error_percent"] < 10.0

@@ -1,0 +1,39 @@
+"""Slip in the cloth world: a pinch whose friction bound is below its real load lets go."""
+
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import get_object
+from clothlab.cloth.resolution import get_resolution
+from clothlab.platform.grasp import in_plane, slip_bound_n
+from clothlab.platform.scene import SceneCfg
+from clothlab.protocols.setup import build_trial
+
+
+def _held_towel():
+    scene = SceneCfg(cloth=get_object("towel-small"), resolution=get_resolution("coarse"),
+                     team="panda-pair-wide")  # fmt: skip
+    ep, _ = build_trial(scene, "pg2", 0, np.random.default_rng(0))
+    eq = ep.last_eq
+    assert eq is not None and eq.converged
+    loads = {p: in_plane(eq.forces_N[h.anchor_name], h.tool_pose()[1]) for p, h in ep.hands.items()}
+    return ep, loads
+
+
+@pytest.mark.parametrize("ratio", [0.8, 1.25])
+def test_a_pinch_slips_exactly_when_its_load_exceeds_mu_times_grip(ratio):
+    ep, loads = _held_towel()
+    weight = ep.world.cloth_mass_kg * ep.world.cfg.gravity_m_s2
+    assert sum(loads.values()) > weight  # each corner: half the weight plus the edge tension
+    hand = ep.hands["left"]
+    grip = ratio * loads["left"] / (2 * hand.spec.gripper.pad_friction)  # bound = ratio × load
+    hand.grip_force_n, hand.bound_n = grip, slip_bound_n(hand.spec.gripper, grip)
+    assert hand.bound_n == pytest.approx(ratio * loads["left"])
+    ep.wait(0.3)
+    slipped = [e for e in ep.rec.events if e.kind == "slip"]
+    if ratio < 1.0:
+        assert [e.detail["member"] for e in slipped] == ["left"]
+        assert hand.vertices.size == 0  # the grasp is lost
+        assert ep.hands["right"].vertices.size > 0  # the other hand still holds the towel
+    else:
+        assert not slipped and hand.vertices.size > 0
