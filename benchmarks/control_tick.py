@@ -28,7 +28,7 @@ RESULTS = Path(__file__).parent / "results"
 
 
 def _targets(team: str) -> dict[str, np.ndarray]:
-    """A reachable point per member: 0.35 m (Panda) or 0.55 m (TIAGo) in front of its base, 0.25 m above the table."""
+    """A reachable point per member: 0.35 m (Panda) or 0.55 m (TIAGo) ahead, 0.25 m up."""
     out = {}
     for m in TEAMS[team].members:
         yaw = m.base_yaw_rad
@@ -64,8 +64,12 @@ def bench(team: str, repeats: int) -> dict:
         for i in range(n):
             motion.sample(duration * i / n)
         ticks.append((time.perf_counter() - t0) / n)
-    return {"team": team, "keyframe_ms": 1e3 * float(np.median(key)),
-            "path8_ms": 1e3 * float(np.median(path)), "tick_us": 1e6 * float(np.median(ticks))}  # fmt: skip
+    return {
+        "team": team,
+        "keyframe_ms": 1e3 * float(np.median(key)),
+        "path8_ms": 1e3 * float(np.median(path)),
+        "tick_us": 1e6 * float(np.median(ticks)),
+    }
 
 
 def main() -> None:

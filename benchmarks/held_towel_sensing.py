@@ -74,7 +74,8 @@ def run(device: str, preset: str, seconds: float, solve: bool) -> dict:
         v_prev = v
     wall = time.perf_counter() - t0
     out = {"device": device, "preset": preset, "particles": world.particle_count,
-           "sim_s": seconds, "wall_s": wall, "real_time_factor": seconds / wall, "solve": solve}  # fmt: skip
+           "sim_s": seconds, "wall_s": wall, "real_time_factor": seconds / wall,
+           "solve": solve}  # fmt: skip
     if solve:
         out.update(solves=len(converged), solve_ms=1e3 * solve_s / len(converged),
                    converged_fraction=float(np.mean(converged)),

@@ -22,7 +22,8 @@ def test_strategy_runs_a_trial_of_each_of_its_subtasks(strategy, task, start, tm
                  trials=1)  # fmt: skip
     result = run_trial(cfg, 1, tmp_path)
     assert len(result["segments"]) == spec.folds
-    for seg, phases in zip(result["segments"], (spec.phases(start, i) for i in range(spec.folds))):
+    existing = [spec.phases(start, i) for i in range(spec.folds)]
+    for seg, phases in zip(result["segments"], existing, strict=True):
         assert {p for p, v in seg["phases"].items() if v is not None} == set(phases)
 
 

@@ -67,8 +67,12 @@ class SegmentResult:
         if not self.forces:
             return None
         f = list(self.forces.values())
-        return ForceStats(min(s.min_N for s in f), sum(s.avg_N for s in f) / len(f),
-                          max(s.max_N for s in f), min(s.converged_fraction for s in f))  # fmt: skip
+        return ForceStats(
+            min(s.min_N for s in f),
+            sum(s.avg_N for s in f) / len(f),
+            max(s.max_N for s in f),
+            min(s.converged_fraction for s in f),
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """Plain-data form (``score_sheet.json``)."""

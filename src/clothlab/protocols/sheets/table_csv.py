@@ -5,8 +5,9 @@ the spreading, or the fold), ``GR1, GR2, MAN`` (1, 0, blank where the start has 
 every measurement key of the sheet (drops ``h1`` … ``h6`` [m], or ``area_before_m2``,
 ``area_after_m2`` [m²]), ``quality_<key>`` for every quality function (``rotation``,
 ``length``, ``width`` as fractions, or ``fold_error_percent`` in percent), ``time_s``,
-``force_min_N, force_avg_N, force_max_N, force_converged_fraction`` (over all robots), ``force_<robot>_{min,avg,max}_N``
-per robot, ``notes`` (joined by ``; ``). Blank cells are values that do not exist (``None`` in
+``force_min_N, force_avg_N, force_max_N, force_converged_fraction`` (over all robots),
+``force_<robot>_{min,avg,max}_N`` and ``force_<robot>_converged_fraction`` per robot,
+``notes`` (joined by ``; ``). Blank cells are values that do not exist (``None`` in
 ``score_sheet.json``). Floats are written with Python's ``repr`` (round-trip exact).
 """
 
