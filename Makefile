@@ -21,7 +21,9 @@ demo: install ## a short protocol suite and every start configuration (CPU, coar
 test: install ## the fast test suite (what CI runs)
 	$(BIN)/python -m pytest
 
-test-all: install ## everything but GPU tests, the slow ones included
+test-all: install ## everything but GPU tests, the slow ones included (installs chromium if missing)
+	@command -v chromium >/dev/null || (apt-get install -y -q chromium >/dev/null || \
+		sudo apt-get install -y -q chromium >/dev/null || echo "chromium not installed: the browser test will fail")
 	$(BIN)/python -m pytest -m "not gpu"
 
 bench: install ## cloth throughput, held-cloth sensing, control cost; results under benchmarks/results/

@@ -164,6 +164,7 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
                 note.append(why)
         else:
             note.append("MAN not reached")
+        note.extend(_strategy_notes(rec, seg))
         raws.append(raw)
         segments.append((meas, quality, time_s, forces, tuple(note)))
     resolved = resolve_phases(existing, raws)
@@ -181,6 +182,16 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
         wall_time_s=float(meta.get("wall_time_s", 0.0)),
         sim_time_s=float(meta.get("sim_time_s", 0.0)),
     )  # fmt: skip
+
+
+def _strategy_notes(rec, seg: int) -> list[str]:
+    """What the strategy reported for a segment (an unreachable grasp, an error), shortened."""
+    out = []
+    for e in rec.events:
+        if e.kind in ("unreachable", "strategy_error") and e.detail.get("segment", seg) == seg:
+            where = f" in {e.detail['phase']}" if "phase" in e.detail else ""
+            out.append(f"{e.kind.replace('_', ' ')}{where}: {str(e.detail.get('error', ''))[:160]}")
+    return out
 
 
 def _seg_t0(events, seg: int) -> float:

@@ -53,7 +53,12 @@ class VideoRecorder:
         self.frames.append(image)
 
     def write(self, path: Path) -> Path | None:
-        """Write the frames as an mp4 (``mp4v``); None when there are none."""
+        """Write the frames as an mp4; None when there are none.
+
+        The codec is VP9 (``vp09``), which browsers play inside mp4, so the HTML report's
+        ``<video>`` works; where OpenCV's FFmpeg cannot encode it, MPEG-4 Part 2 (``mp4v``),
+        which desktop players handle but browsers do not.
+        """
         import cv2
 
         if not self.frames:
@@ -61,8 +66,11 @@ class VideoRecorder:
         h, w = self.frames[0].shape[:2]
         with atomic_path(path) as tmp:
             tmp_mp4 = tmp.with_suffix(".mp4")
-            out = cv2.VideoWriter(str(tmp_mp4), cv2.VideoWriter_fourcc(*"mp4v"), 1 / self.every_s,
-                                  (w, h))  # fmt: skip
+            for codec in ("vp09", "mp4v"):
+                out = cv2.VideoWriter(str(tmp_mp4), cv2.VideoWriter_fourcc(*codec),
+                                      1 / self.every_s, (w, h))  # fmt: skip
+                if out.isOpened():
+                    break
             for f in self.frames:
                 out.write(cv2.resize(f, (w, h)) if f.shape[:2] != (h, w) else f)
             out.release()

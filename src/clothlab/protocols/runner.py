@@ -130,7 +130,9 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     try:
         strategy.run(run)
     except ClothlabError as error:  # a strategy's failure is a result, not a crash
-        ep.event("strategy_error", error=str(error)[:500])
+        starts = [e for e in ep.rec.events if e.kind == "phase_start"]
+        segment = starts[-1].detail["segment"] if starts else 0
+        ep.event("strategy_error", segment=segment, error=str(error)[:500])
     ep.rec.add_snapshot(w.time_s + 2e-9, w.positions())
     rec = ep.rec.finish()
     rec.meta = {
