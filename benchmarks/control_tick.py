@@ -19,10 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from clothlab.platform.provenance import provenance
-from clothlab.protocols.setup import hand_pose
 from clothlab.robots.ik import IKSolver
 from clothlab.robots.mjcf import TEAMS, build_team_model
-from clothlab.robots.motion import TeamMotion
+from clothlab.robots.motion import TeamMotion, grasp_pose
 
 RESULTS = Path(__file__).parent / "results"
 
@@ -45,16 +44,16 @@ def bench(team: str, repeats: int) -> dict:
     motion = TeamMotion(model, IKSolver(model))
     frozen = [f"{m.prefix}/base" for m in TEAMS[team].members if m.robot == "tiago"]
     goals = _targets(team)
-    motion.plan({p: hand_pose(model, p, g) for p, g in goals.items()}, frozen)  # warm up
+    motion.plan({p: grasp_pose(model, p, g) for p, g in goals.items()}, frozen)  # warm up
     key, path, ticks = [], [], []
     for k in range(repeats):
         off = np.array([0.0, 0.1 * (-1) ** k, 0.0])
         t0 = time.perf_counter()
-        duration = motion.plan({p: hand_pose(model, p, g + off) for p, g in goals.items()}, frozen)
+        duration = motion.plan({p: grasp_pose(model, p, g + off) for p, g in goals.items()}, frozen)
         key.append(time.perf_counter() - t0)
         pts = np.linspace(0.0, 1.0, 9)[1:]
         paths = {
-            p: [hand_pose(model, p, g + off * (1 - 2 * s)) for s in pts] for p, g in goals.items()
+            p: [grasp_pose(model, p, g + off * (1 - 2 * s)) for s in pts] for p, g in goals.items()
         }
         t0 = time.perf_counter()
         motion.plan_path(paths, frozen)

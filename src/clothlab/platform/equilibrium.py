@@ -28,7 +28,7 @@ import numpy as np
 
 from clothlab.platform.engine import import_newton
 from clothlab.platform.stiffness import StiffnessFD
-from clothlab.validate import require_positive
+from clothlab.validate import require_positive, require_range
 
 wp, _newton = import_newton()
 from newton._src.solvers.vbd.particle_vbd_kernels import (  # noqa: E402
@@ -104,6 +104,9 @@ class EquilibriumCfg:
         require_positive("proximal rate", self.proximal_rate_per_s, "1/s")
         require_positive("max step", self.max_step_m, "m")
         require_positive("first step", self.first_step_m, "m")
+        require_positive("friction passes", self.friction_passes)
+        require_range("reject damping", self.reject_damping, 1.0, 1e6)
+        require_range("reject shrink", self.reject_shrink, 1e-3, 1.0)
         require_positive("support distance", self.support_distance_m)
 
 
@@ -164,7 +167,8 @@ class EquilibriumSolver:
         self._out = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
         g = np.array([0.0, 0.0, -world.cfg.gravity_m_s2])
         self._weight = world.masses[:, None] * g
-        self._last = None  # (fixed mask, equilibrium, simulated positions) of the last solve
+        self._weight_N = float(np.abs(self._weight[:, 2]).sum())
+        self._last = None  # (fixed mask, equilibrium, simulated positions, converged) of the last
         self._lu = None
         self._lu_damping = None
 
@@ -261,10 +265,9 @@ class EquilibriumSolver:
             if not len(sup) or not self._slide(sup, r, fixed, friction):
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
-        converged = balance <= self.cfg.balance_tolerance * float(np.abs(self._weight[:, 2]).sum())
+        converged = balance <= self.cfg.balance_tolerance * self._weight_N
         self._last = (fixed.copy(), x, x_sim, converged)
-        weight = float(np.abs(self._weight[:, 2]).sum())
-        return self._result(x, x_sim, r, friction, groups, fixed, balance, weight, it)
+        return self._result(x, x_sim, r, friction, groups, fixed, balance, self._weight_N, it)
 
     def _converge(self, x, fixed, external, reuse):
         """Damped Newton iterations in a trust region, on the free degrees of freedom.
@@ -277,7 +280,7 @@ class EquilibriumSolver:
         step long and poor; short steps that grow while they work converge where a fixed 1 cm
         cap stalled (measured: a carried towel's solve from a 1.6 N to a 0.007 N balance error).
         """
-        free, weight = ~fixed.ravel(), float(np.abs(self._weight[:, 2]).sum())
+        free, weight = ~fixed.ravel(), self._weight_N
         r = self.elastic_forces(x) + external
         norm, damping, refactor = _norm(r, fixed), self.cfg.proximal_rate_per_s**2, not reuse
         radius = self.cfg.first_step_m

@@ -30,7 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.errors import RecordingError
-from clothlab.protocols.results import ForceStats, SegmentResult, TrialResult, resolve_phases
+from clothlab.protocols.results import (
+    ForceStats,
+    SegmentResult,
+    TrialResult,
+    only_successful,
+    resolve_phases,
+)
 from clothlab.protocols.tasks import get_protocol
 
 _PAIRINGS = (
@@ -51,7 +57,8 @@ class JudgeCfg:
     """Task 1: fraction of the table top the spread cloth must cover [-]."""
 
 
-def _phase_events(rec) -> dict[tuple[int, str], dict]:
+def phase_events(rec) -> dict[tuple[int, str], dict]:
+    """(segment, phase) → its ``phase_start`` and ``phase_end`` events, by kind."""
     out: dict[tuple[int, str], dict] = {}
     for e in rec.events:
         if e.kind in ("phase_start", "phase_end"):
@@ -60,7 +67,7 @@ def _phase_events(rec) -> dict[tuple[int, str], dict]:
     return out
 
 
-def _snapshot(rec, time_s: float) -> np.ndarray:
+def snapshot_at(rec, time_s: float) -> np.ndarray:
     """The cloth snapshot taken at (or just after) ``time_s``."""
     t = rec.snapshots_time_s
     if not len(t):
@@ -131,7 +138,7 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
     cfg = cfg or JudgeCfg()
     meta = rec.meta
     spec = get_protocol(meta["task"])
-    events = _phase_events(rec)
+    events = phase_events(rec)
     corners, faces = meta["corners"], rec.final["faces"]
     members = meta["members"]
     segments, raws = [], []
@@ -144,7 +151,7 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
         meas, note, forces, time_s, quality = {}, [], {}, None, None
         if "phase_end" in man:
             t0, t1 = man["phase_start"].time_s, man["phase_end"].time_s
-            pos = _snapshot(rec, t1)
+            pos = snapshot_at(rec, t1)
             forces, force_notes = _forces(rec, t0, t1, members)
             note.extend(force_notes)
             seg_t0 = _seg_t0(events, seg)
@@ -170,11 +177,9 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
     resolved = resolve_phases(existing, raws)
     out = []
     for phases, (meas, quality, time_s, forces, note) in zip(resolved, segments, strict=True):
-        ok = phases["MAN"] == 1
-        out.append(SegmentResult(
-            phases=phases, measurements=meas, quality=quality if ok else None,
-            time_s=time_s if ok else None, forces=forces, notes=note,
-        ))  # fmt: skip
+        seg = SegmentResult(phases=phases, measurements=meas, quality=quality, time_s=time_s,
+                            forces=forces, notes=note)  # fmt: skip
+        out.append(only_successful(seg))
     return TrialResult(
         task=spec.name, object_name=meta["object"], start=meta["start"],
         strategy=meta["strategy"], trial=int(meta["trial"]), seed=int(meta["seed"]),

@@ -162,16 +162,16 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
 def illustrate(rec, folder: Path) -> None:
     """The pictures of a trial, from its recording: fold snapshots, grasps, forces."""
     from clothlab.platform.table import TableCfg
-    from clothlab.protocols.judge import _phase_events, _snapshot
+    from clothlab.protocols.judge import phase_events, snapshot_at
     from clothlab.protocols.media import forces_png, grasps_png, top_view_png
 
     table, faces = TableCfg(**rec.meta["table"]), rec.final["faces"]
-    events = _phase_events(rec)
+    events = phase_events(rec)
     spans = []
     for (seg, phase), ev in sorted(events.items()):
         if phase == "MAN" and "phase_end" in ev:
             spans.append((ev["phase_start"].time_s, ev["phase_end"].time_s))
-            top_view_png(folder / f"fold_{seg + 1}.png", _snapshot(rec, ev["phase_end"].time_s),
+            top_view_png(folder / f"fold_{seg + 1}.png", snapshot_at(rec, ev["phase_end"].time_s),
                          faces, table)  # fmt: skip
     top_view_png(folder / "final.png", rec.final["positions"], faces, table)
     grasps_png(folder / "grasps.png", rec.final["rest_uv"], faces, rec.meta["planned_grasps"])

@@ -95,7 +95,7 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     from clothlab.robots.episode import Episode
     from clothlab.robots.ik import IKSolver
     from clothlab.robots.mjcf import build_team_model
-    from clothlab.robots.motion import TeamMotion
+    from clothlab.robots.motion import TeamMotion, grasp_pose
 
     cfg = cfg or TrialSetupCfg()
     mesh = cloth_mesh(scene)
@@ -111,7 +111,7 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     grasped = _assign(world, [(c, pos[mesh.corners[c]]) for c in corners])
     if grasped:
         anchor = {m: pos[mesh.corners[c]] for m, c in grasped.items()}
-        result = motion.ik.solve({m: hand_pose(model, m, p) for m, p in anchor.items()},
+        result = motion.ik.solve({m: grasp_pose(model, m, p) for m, p in anchor.items()},
                                  q0=motion.qpos)  # fmt: skip
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
@@ -134,14 +134,3 @@ def _assign(world, points: list[tuple[str, np.ndarray]]) -> dict[str, str]:
                 for k, m in world.robots.items() if k not in out]  # fmt: skip
         out[min(free)[1]] = name
     return out
-
-
-def hand_pose(model, prefix: str, position: np.ndarray):
-    """Tool pointing down, fingers closing across world y (they pinch cloth in an x–z plane)."""
-    from clothlab.robots.ik import Pose
-    from clothlab.robots.motion import tool_down_pose
-
-    member = model.member(prefix)
-    if member.spec.name.startswith("panda"):
-        return tool_down_pose(position, 1.0 if member.cfg.base_yaw_rad == 0.0 else -1.0)
-    return Pose(tuple(float(v) for v in position), None)

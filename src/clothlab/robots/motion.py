@@ -116,3 +116,15 @@ def tool_down_pose(position_m, facing_x: float) -> Pose:
     """A tool pose pointing straight down, fingers closing across ``facing_x`` (±1)."""
     rot = np.diag([facing_x, -facing_x, -1.0])
     return Pose.from_matrix(tuple(float(v) for v in position_m), rot)
+
+
+def grasp_pose(team: TeamModel, prefix: str, position_m):
+    """The pose a member's tool takes to pinch cloth at ``position_m``.
+
+    A Panda points its tool straight down with the fingers closing across world y (they pinch
+    cloth lying flat or hanging in an x–z plane); TIAGo's hand gets a position-only target.
+    """
+    member = team.member(prefix)
+    if member.spec.name.startswith("panda"):
+        return tool_down_pose(position_m, 1.0 if member.cfg.base_yaw_rad == 0.0 else -1.0)
+    return Pose(tuple(float(v) for v in position_m), None)

@@ -112,20 +112,10 @@ def _hanging_length(mesh, a: int, b: int) -> float:
     return float(np.abs(rel[:, 0] * axis[1] - rel[:, 1] * axis[0]).max())
 
 
-def _pose(model, prefix: str, position: np.ndarray):
-    from clothlab.robots.motion import tool_down_pose
-
-    member = model.member(prefix)
-    if member.spec.name.startswith("panda"):
-        facing = 1.0 if member.cfg.base_yaw_rad == 0.0 else -1.0
-        return tool_down_pose(position, facing)
-    from clothlab.robots.ik import Pose
-
-    return Pose(tuple(float(v) for v in position), None)  # position only (TIAGo's hand)
-
-
 def lift_towel(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progress=None):
     """Run lift-towel; returns ``(summary, episode)``."""
+    from clothlab.robots.motion import grasp_pose
+
     cfg = cfg or LiftTowelCfg()
     rng = np.random.default_rng(seed)
     wall0 = time.perf_counter()
@@ -140,14 +130,14 @@ def lift_towel(team: str, preset: str = "coarse", seed: int = 0, cfg=None, progr
     ]
     frozen = [f"{p}/base" for p, m in model.members.items() if m.spec.base == "planar"]
     for name, goal in stages:
-        ep.move({p: _pose(model, p, g) for p, g in goal.items()}, frozen)
+        ep.move({p: grasp_pose(model, p, g) for p, g in goal.items()}, frozen)
         _report(progress, name)
     captured = {p: ep.close(p) for p in corners}
     if not all(captured.values()):
         raise ClothlabError(f"a gripper caught no cloth: {captured}")
     a, b = (ep.world.mesh.corners[n] for n in corner_names.values())
     lift = _hanging_length(ep.world.mesh, a, b) + cfg.clearance_m
-    ep.move({p: _pose(model, p, c + lift * up) for p, c in corners.items()}, frozen)
+    ep.move({p: grasp_pose(model, p, c + lift * up) for p, c in corners.items()}, frozen)
     _report(progress, "lift")
     ep.wait(cfg.hold_s)
     _report(progress, "hold")

@@ -29,7 +29,6 @@ from typing import ClassVar
 import numpy as np
 
 from clothlab.errors import ClothlabError
-from clothlab.protocols.setup import hand_pose
 from clothlab.protocols.strategy import Strategy, TrialRun
 
 _UP = np.array([0.0, 0.0, 1.0])
@@ -79,8 +78,10 @@ class StrategyTowelFold(Strategy):
     # -- motions -------------------------------------------------------------------------------
 
     def _poses(self, trial: TrialRun, points: dict[str, np.ndarray]):
+        from clothlab.robots.motion import grasp_pose
+
         model = trial.episode.motion.team
-        return {m: hand_pose(model, m, p) for m, p in points.items()}
+        return {m: grasp_pose(model, m, p) for m, p in points.items()}
 
     def _fold_targets(self, trial: TrialRun, width: float) -> dict[str, np.ndarray]:
         """Where each hand puts its corner: just inside the far edge seen in the top view.
