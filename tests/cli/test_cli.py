@@ -99,5 +99,6 @@ def test_demo_subset_and_resume(tmp_path, capsys):
 def test_demo_runs_the_protocol_suite_and_points_at_its_score_sheet(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--starts", "ft"]) == 0
     out = capsys.readouterr().out
-    sheet = tmp_path / "protocol-towel-pg2-towel-small" / "score_sheet.html"
-    assert sheet.exists() and f"score sheet: {sheet.resolve()}" in out
+    for folder in ("protocol-towel-pg2-towel-small", "protocol-tablecloth-pg2-tablecloth"):
+        sheet = tmp_path / folder / "score_sheet.html"
+        assert sheet.exists() and f"score sheet: {sheet.resolve()}" in out

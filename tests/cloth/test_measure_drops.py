@@ -128,3 +128,13 @@ def test_bad_state_is_refused():
     pos, faces = planar()
     with pytest.raises(ConfigError):
         drop_lengths(pos[:, :2], faces, TABLE)
+
+
+def test_coarse_mesh_draped_over_the_edge_is_still_measured():
+    """10 cm cells: the triangle edges cut the table edge's corner by several centimetres."""
+    pos, faces = draped(cells=24)  # the coarse preset's tablecloth
+    h = drop_lengths(pos, faces, TABLE)
+    middle = {"h2": 0.375, "h4": 0.6, "h5": 0.375, "h6": 0.6}  # the corners hang diagonally
+    for name, value in middle.items():  # the clipped coarse vertices lose up to one cell's sag
+        assert h[name] is not None and h[name] == pytest.approx(value, abs=0.07), (name, h)
+    assert drop_lengths(pos, faces, TABLE, edge_tolerance_m=0.01)["h2"] is None  # too strict

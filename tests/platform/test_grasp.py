@@ -57,3 +57,28 @@ def test_a_pinch_weaker_than_its_load_slips_and_a_stronger_one_holds(corner_load
     grip_slips = 0.95 * share / (2 * gripper.pad_friction)
     assert not slips(load, TOOL_DOWN, slip_bound_n(gripper, grip_holds))
     assert slips(load, TOOL_DOWN, slip_bound_n(gripper, grip_slips))
+
+
+def test_pads_between_vertices_pinch_the_triangle_they_close_on():
+    from clothlab.cloth.mesh import rectangle_mesh
+    from clothlab.platform.grasp import captured_surface, closest_points_on_triangles
+
+    mesh = rectangle_mesh(1.0, 0.5, 10)  # 10 cm cells: wider than the 2.4 cm pads
+    q = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
+    down = np.diag([1.0, -1.0, -1.0])  # tool z down onto the cloth, pads closing across y
+    tool = np.array([0.037, 0.021, 0.005])  # between vertices, 5 mm above the surface
+    cfg = GraspCfg()
+    assert captured(q, tool, down, cfg).size == 0
+    tri = captured_surface(q, mesh.faces, tool, down, cfg)
+    assert tri.size == 3  # the triangle under the pads, whose corners are its vertices
+    a, b, c = q[tri]
+    lam = np.linalg.lstsq(np.c_[a[:2] - c[:2], b[:2] - c[:2]], tool[:2] - c[:2], rcond=None)[0]
+    assert (lam >= -1e-9).all() and lam.sum() <= 1 + 1e-9
+    assert captured_surface(q, mesh.faces, tool + [0, 0, 0.05], down, cfg).size == 0  # too high
+    off = tool + [2.0, 0.0, 0.0]  # beyond the cloth
+    assert captured_surface(q, mesh.faces, off, down, cfg).size == 0
+    # the closest point of a triangle: inside it, on an edge, at a corner
+    t = np.array([[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]])
+    for p, want in (((0.2, 0.2, 0.3), (0.2, 0.2, 0.0)), ((0.5, -1.0, 0.0), (0.5, 0.0, 0.0)),
+                    ((2.0, -1.0, 1.0), (1.0, 0.0, 0.0))):  # fmt: skip
+        np.testing.assert_allclose(closest_points_on_triangles(np.array(p), t)[0], want)

@@ -80,3 +80,8 @@ def test_bad_run_configs_are_refused_with_the_choices():
         RunCfg(task="towel", start="pg2", object_name="tablecloth", strategy="idle")
     with pytest.raises(ConfigError, match="cannot import"):
         RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="nowhere:Nothing")
+    with pytest.raises(ConfigError, match="does not attempt tablecloth fd; it attempts pg2"):
+        RunCfg(task="tablecloth", start="fd", object_name="tablecloth",
+               strategy="tablecloth-spread")  # fmt: skip
+    with pytest.raises(ConfigError, match="does not do task 'towel'"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="tablecloth-spread")

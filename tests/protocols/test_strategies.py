@@ -34,3 +34,13 @@ def test_the_folding_baseline_folds_the_small_towel_from_pg2(tmp_path):
     seg = run_trial(cfg, 1, tmp_path)["segments"][0]
     assert seg["phases"]["MAN"] == 1, seg["notes"]
     assert seg["quality"]["fold_error_percent"] < 10.0
+
+
+@pytest.mark.slow
+def test_the_spreading_baseline_covers_the_table_from_pg2(tmp_path):
+    cfg = RunCfg(task="tablecloth", start="pg2", object_name="tablecloth",
+                 strategy="tablecloth-spread", trials=1)  # fmt: skip
+    seg = run_trial(cfg, 1, tmp_path)["segments"][0]
+    assert seg["phases"]["MAN"] == 1, seg["notes"]
+    drops = seg["measurements"]
+    assert all(v is not None for v in drops.values()), drops

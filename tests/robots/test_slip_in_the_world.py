@@ -27,8 +27,9 @@ def test_a_pinch_slips_exactly_when_its_load_exceeds_mu_times_grip(ratio):
     assert sum(loads.values()) > weight  # each corner: half the weight plus the edge tension
     hand = ep.hands["left"]
     grip = ratio * loads["left"] / (2 * hand.spec.gripper.pad_friction)  # bound = ratio × load
-    hand.grip_force_n, hand.bound_n = grip, slip_bound_n(hand.spec.gripper, grip)
+    hand.set_grip(grip)
     assert hand.bound_n == pytest.approx(ratio * loads["left"])
+    assert hand.bound_n == pytest.approx(slip_bound_n(hand.spec.gripper, grip))
     ep.wait(0.3)
     slipped = [e for e in ep.rec.events if e.kind == "slip"]
     if ratio < 1.0:
@@ -37,3 +38,14 @@ def test_a_pinch_slips_exactly_when_its_load_exceeds_mu_times_grip(ratio):
         assert ep.hands["right"].vertices.size > 0  # the other hand still holds the towel
     else:
         assert not slipped and hand.vertices.size > 0
+
+
+def test_a_loose_sliding_pinch_slips_and_catches_the_cloth_again():
+    ep, loads = _held_towel()
+    hand = ep.hands["left"]
+    hand.set_grip(0.8 * loads["left"] / (2 * hand.spec.gripper.pad_friction), slip="slide")
+    ep.wait(0.3)
+    slipped = [e for e in ep.rec.events if e.kind == "slip" and e.detail["member"] == "left"]
+    # it let go under its load, caught what lay between its pads on the next frame, and let go
+    # again: the corner slides out of a loose pinch step by step (in release mode: one slip)
+    assert len(slipped) >= 2

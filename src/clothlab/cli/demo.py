@@ -15,7 +15,10 @@ from pathlib import Path
 DEMO_OBJECT = "towel-big"
 DEMO_STARTS = ("ft", "fd", "cr", "pg1", "pg2")
 #: (task, start, object, strategy, trials) of the demo's protocol suite.
-DEMO_SUITE = (("towel", "pg2", "towel-small", "towel-fold", 1),)
+DEMO_SUITE = (
+    ("towel", "pg2", "towel-small", "towel-fold", 1),
+    ("tablecloth", "pg2", "tablecloth", "tablecloth-spread", 1),
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -23,8 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
         help="a short protocol suite and every start configuration (coarse, CPU)",
-        description="Runs the towel-folding baseline from pg2 (small towel, one trial) and "
-        "writes its score sheets, then settles the big towel in each start configuration of "
+        description="Runs the towel-folding baseline from pg2 (small towel, one trial) and the "
+        "tablecloth-spreading baseline from pg2 (one trial) and writes their score sheets, then "
+        "settles the big towel in each start configuration of "
         "the benchmark on the coarse preset (one output folder each). Finished trials and "
         "configurations are skipped, so an interrupted demo resumes.",
     )

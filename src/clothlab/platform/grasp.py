@@ -1,7 +1,9 @@
 """The grasp model: a pinch that holds the cloth between the pads, bounded by friction.
 
 Closing a gripper captures the cloth vertices inside the pads' closing volume (a box in the tool
-frame: the pads' width and length, and the closing gap). Captured vertices are held rigidly in
+frame: the pads' width and length, and the closing gap); if there is none, the pads close on the
+cloth surface between vertices and the nearest triangle inside the volume is held by its three
+vertices (:func:`captured_surface`). Captured vertices are held rigidly in
 the tool frame (kinematic anchors that follow the hand every frame) — a pinch that does not
 creep, unlike a frictional pinch in VBD (Newton issue #3943: its friction vanishes at zero slip).
 
@@ -38,6 +40,10 @@ class GraspCfg:
     """Cloth within this distance of the closing plane (tool y = 0) is between the pads [m]."""
     slip: str = "release"
     """What a slip does: ``release`` (the grasp is lost) or ``slide`` (recapture next frame)."""
+    surface: bool = True
+    """When no vertex lies between the pads, pinch the cloth surface there: hold the three
+    vertices of the triangle the pads close on (a mesh coarser than the pads has no vertex in
+    most pinches; the whole triangle is then held rigidly — stiffer than a real pinch)."""
 
     def __post_init__(self) -> None:
         require_positive("pad half width", self.pad_half_width_m, "m")
@@ -65,6 +71,61 @@ def captured(
         & (np.abs(local[:, 2]) <= cfg.pad_half_length_m)
     )
     return np.flatnonzero(inside)
+
+
+def _closest_on_segments(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    ab = b - a
+    t = np.clip(((p - a) * ab).sum(axis=1) / np.maximum((ab * ab).sum(axis=1), 1e-18), 0.0, 1.0)
+    return a + t[:, None] * ab
+
+
+def closest_points_on_triangles(p: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """``(F, 3)`` closest point of each triangle ``tri`` ``(F, 3, 3)`` to the point ``p``."""
+    a, b, c = tri[:, 0], tri[:, 1], tri[:, 2]
+    n = np.cross(b - a, c - a)
+    nn = np.maximum((n * n).sum(axis=1), 1e-24)
+    proj = p - (((p - a) * n).sum(axis=1) / nn)[:, None] * n
+    inside = np.ones(len(tri), dtype=bool)
+    for u, v in ((a, b), (b, c), (c, a)):  # the projection is on the inner side of every edge
+        inside &= (np.cross(v - u, proj - u) * n).sum(axis=1) >= 0.0
+    cands = np.stack([_closest_on_segments(np.broadcast_to(p, a.shape), u, v)
+                      for u, v in ((a, b), (b, c), (c, a))], axis=1)  # fmt: skip
+    d = np.linalg.norm(cands - p, axis=2)
+    edge = cands[np.arange(len(tri)), d.argmin(axis=1)]
+    return np.where(inside[:, None], proj, edge)
+
+
+def captured_surface(
+    positions: np.ndarray, faces: np.ndarray, tool_p: np.ndarray, tool_r: np.ndarray,
+    cfg: GraspCfg, half_opening_m: float | None = None,
+) -> np.ndarray:  # fmt: skip
+    """The vertices of the triangle the pads close on, or none (no surface between the pads).
+
+    A triangle is between the pads when its point closest to the tool centre point lies in the
+    closing volume — the pads' width and length, and across them the open fingers' half
+    opening ``half_opening_m`` (default the capture gap): closing fingers sweep a sheet that
+    hangs anywhere between them into the pinch. Of those, the nearest triangle is pinched.
+    """
+    gap = cfg.capture_half_gap_m if half_opening_m is None else half_opening_m
+    tri = positions[faces]
+    near = np.linalg.norm(tri - tool_p, axis=2).min(axis=1) <= np.linalg.norm(
+        tri - tri[:, :1], axis=2
+    ).max(axis=1) + np.linalg.norm([cfg.pad_half_width_m, cfg.pad_half_length_m])  # cheap cull
+    idx = np.flatnonzero(near)
+    if not idx.size:
+        return np.zeros(0, dtype=np.int64)
+    closest = closest_points_on_triangles(np.asarray(tool_p, dtype=float), tri[idx])
+    local = (closest - tool_p) @ tool_r
+    inside = (
+        (np.abs(local[:, 0]) <= cfg.pad_half_width_m)
+        & (np.abs(local[:, 1]) <= gap)
+        & (np.abs(local[:, 2]) <= cfg.pad_half_length_m)
+    )
+    if not inside.any():
+        return np.zeros(0, dtype=np.int64)
+    dist = np.linalg.norm(closest - tool_p, axis=1)
+    best = idx[np.flatnonzero(inside)[np.argmin(dist[inside])]]
+    return np.asarray(faces[best], dtype=np.int64)
 
 
 def slip_bound_n(gripper: GripperSpec, grip_force_n: float) -> float:

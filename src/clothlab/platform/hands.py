@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from clothlab.platform.grasp import GraspCfg, captured, slip_bound_n, slips
+from clothlab.platform.grasp import GraspCfg, captured, captured_surface, slip_bound_n, slips
 from clothlab.robots.registry import get_robot
 
 
@@ -52,6 +52,19 @@ class Hand:
         self._set_fingers(2.0 * self.world.cfg.resolved_material.thickness_m if n else 0.0)
         return n
 
+    def set_grip(self, grip_force_n: float, slip: str | None = None) -> None:
+        """Squeeze with ``grip_force_n`` [N] from now on (and slip in mode ``slip``, if given).
+
+        A loosely closed gripper (small force, ``slide``) lets an edge slide through it; the
+        slip bound follows, ``2 μ F_g``.
+        """
+        import dataclasses
+
+        self.bound_n = slip_bound_n(self.spec.gripper, grip_force_n)
+        self.grip_force_n = grip_force_n
+        if slip is not None:
+            self.cfg = dataclasses.replace(self.cfg, slip=slip)
+
     def open(self) -> None:
         """Open the gripper and let go of the cloth."""
         self.closed = False
@@ -92,7 +105,11 @@ class Hand:
         for name in self.world.anchors.groups:
             if name != self.anchor_name:
                 held.update(self.world.anchors.vertices(name).tolist())
-        v = np.array([i for i in captured(q, p, r, self.cfg) if i not in held], dtype=np.int64)
+        inside = captured(q, p, r, self.cfg)
+        if not inside.size and self.cfg.surface:
+            half = 0.5 * self.spec.gripper.opening_max_m  # the open fingers straddle a sheet
+            inside = captured_surface(q, self.world.mesh.faces, p, r, self.cfg, half)
+        v = np.array([i for i in inside if i not in held], dtype=np.int64)
         if v.size:
             self._local = (q[v] - p) @ r
             self.world.anchor(self.anchor_name, v)

@@ -55,6 +55,9 @@ class JudgeCfg:
     """Fold 3: ``A_f / A_i`` must fall in this band [-]."""
     coverage_min: float = 0.98
     """Task 1: fraction of the table top the spread cloth must cover [-]."""
+    corner_inset_m: float = 0.05
+    """Task 1: h1 and h3 are measured this far from the front edge's ends towards its middle:
+    at the very corner a draped cloth hangs in a diagonal fold, longer than its skirt [m]."""
 
 
 def phase_events(rec) -> dict[tuple[int, str], dict]:
@@ -213,7 +216,7 @@ def _spread(pos, faces, meta, cfg: JudgeCfg):
     from clothlab.protocols.quality import tablecloth_errors
 
     table = TableCfg(**meta["table"])
-    drops = drop_lengths(pos, faces, table)
+    drops = drop_lengths(pos, faces, table, corner_inset_m=cfg.corner_inset_m)
     coverage = table_coverage(pos, faces, table)
     meas = {k: (None if v is None else float(v)) for k, v in drops.items()}
     ok = coverage >= cfg.coverage_min and all(v is not None for v in meas.values())

@@ -30,6 +30,19 @@ def _trial_results(out: Path, trials: int, rejudge: bool) -> list[TrialResult]:
     return results
 
 
+def _recorded_table(out: Path, trials: list[TrialResult]):
+    """The table the trials ran on, from the first recording (the default one if none)."""
+    from clothlab.platform.recording import read_recording
+    from clothlab.platform.table import TableCfg
+    from clothlab.protocols.runner import trial_dir
+
+    for t in trials:
+        path = trial_dir(out, t.trial) / "recording.h5"
+        if path.exists():
+            return TableCfg(**read_recording(path).meta["table"])
+    return TableCfg()
+
+
 def load_run(out: Path) -> dict[str, Any]:
     """The run's ``run.json`` (config, seeds, provenance)."""
     from clothlab.protocols.runner import RUN_FILE
@@ -43,7 +56,6 @@ def load_run(out: Path) -> dict[str, Any]:
 def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
     """The canonical score sheet of a run folder."""
     from clothlab.cloth.objects import get_object
-    from clothlab.platform.table import TableCfg
     from clothlab.protocols.runner import trial_files
     from clothlab.protocols.sheet import build_sheet
     from clothlab.protocols.strategies import get_strategy
@@ -55,7 +67,7 @@ def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
     spec, obj = get_protocol(cfg["task"]), get_object(cfg["object_name"])
     strategy = get_strategy(cfg["strategy"])
     trials = _trial_results(out, int(cfg["trials"]), rejudge)
-    table = TableCfg()
+    table = _recorded_table(out, trials)
     return build_sheet(
         spec,
         object_name=cfg["object_name"],

@@ -72,6 +72,12 @@ class RunCfg:
         strategy = get_strategy(self.strategy)
         if self.task not in strategy.supports:
             raise ConfigError(f"strategy {self.strategy!r} does not do task {self.task!r}")
+        if self.start not in strategy.supports[self.task]:
+            raise ConfigError(
+                f"strategy {self.strategy!r} does not attempt {self.task} {self.start}; it "
+                f"attempts {', '.join(strategy.supports[self.task])} (the sheet leaves the "
+                "others blank, as the paper's 'np')"
+            )
         require_positive("trials", self.trials)
         require_positive("workers", self.workers)
         if self.seed < 0:
@@ -120,7 +126,9 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
         team=strategy.team,
         solver=SolverCfg(self_contact=True),
     )  # layers of a fold lie on each other
-    ep, grasped = build_trial(scene, cfg.start, seed, np.random.default_rng(seed))
+    ep, grasped = build_trial(
+        scene, cfg.start, seed, np.random.default_rng(seed), cfg=strategy.trial_setup(cfg.start)
+    )
     w = ep.world
     t_start = w.time_s
     video = VideoRecorder(cfg.video_every_s)

@@ -3,8 +3,9 @@
 Cloth on the table (``ft``, ``fd``, ``cr``): the start procedure of :mod:`clothlab.cloth.settle`
 runs on the cloth alone (seeded), and the trial world — cloth, table and robots — starts from its
 settled state. Pre-grasped (``pg2``, ``pg1``): the robots hold the cloth from the start. The
-protocol places the grasped points — the two corners of a long edge (pg2), or one corner of it
-(pg1) — above the table's centre, high enough for the cloth to hang clear of it; the team's IK
+protocol does not say where the cloth is held, so the strategy may say (``Strategy.setup``); by
+default the grasped points — the two corners of a long edge (pg2), or one corner of it (pg1) —
+are above the table's centre, high enough for the cloth to hang clear of it; the team's IK
 puts the hands there, the grippers close on the corners, and the cloth settles in the robots'
 hands before the trial's clock starts (``TrialSetup.settle_s``). Nothing of this setup counts as
 execution time.
@@ -30,8 +31,12 @@ class TrialSetupCfg:
     hold_height_max_m: float = 0.60
     """... unless that puts the hold higher than this above the table top; then the cloth's
     lower part lies on the table (the arms' reach bounds the hold) [m]."""
+    hold_centre_xy_m: tuple[float, float] = (0.0, 0.0)
+    """pg1/pg2: world x, y of the held edge's centre (pg2) or the point the lone held corner is
+    offset from (pg1) [m]; the table's centre by default. Held outside the table's footprint,
+    cloth reaching the floor lies on it away from the table."""
     pg1_offset_m: float = 0.30
-    """pg1: the held corner is this far from the table's centre towards its robot [m]."""
+    """pg1: the held corner is this far from ``hold_centre_xy_m`` towards -x (its robot) [m]."""
     hold_jitter_m: float = 0.02
     """pg1/pg2: seeded random offset of the hold in x and y, within ± this [m] ..."""
     hold_yaw_jitter_rad: float = 0.05
@@ -42,6 +47,7 @@ class TrialSetupCfg:
 
     def __post_init__(self) -> None:
         require_positive("hold clearance", self.hold_clearance_m, "m")
+        require_positive("hold height", self.hold_height_max_m, "m")
         require_positive("settle time", self.settle_s, "s")
 
 
@@ -68,13 +74,19 @@ def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float, rn
     if len(held) == 1:
         reach = float(np.linalg.norm(mesh.rest_uv - mesh.rest_uv[held[0]], axis=1).max())
     height = min(reach + cfg.hold_clearance_m, cfg.hold_height_max_m)
-    x = -cfg.pg1_offset_m if len(held) == 1 else 0.0  # the "left" member holds a lone corner
+    x, y = cfg.hold_centre_xy_m
+    x -= cfg.pg1_offset_m if len(held) == 1 else 0.0  # the "left" member holds a lone corner
     dx, dy = rng.uniform(-cfg.hold_jitter_m, cfg.hold_jitter_m, size=2)
     yaw = rng.uniform(-cfg.hold_yaw_jitter_rad, cfg.hold_yaw_jitter_rad)
-    top = np.array([x + dx, dy, table.height_m + height])
+    top = np.array([x + dx, y + dy, table.height_m + height])
     across = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-    away = np.array([-np.sin(yaw), np.cos(yaw), 0.0])
-    return hanging(mesh, held, top, across, away, table.height_m, thickness)
+    if len(held) == 1:  # hung from -u-v, the long edge runs towards +x: to the other robot
+        across = -across
+    over_table = abs(y) <= 0.5 * table.width_m and abs(x) <= 0.5 * table.length_m
+    side = 1.0 if over_table else (np.sign(y) or 1.0)  # beside the table: lie outwards
+    away = side * np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    floor = table.height_m if over_table else 0.0
+    return hanging(mesh, held, top, across, away, floor, thickness)
 
 
 def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None):
@@ -112,7 +124,7 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     if grasped:
         anchor = {m: pos[mesh.corners[c]] for m, c in grasped.items()}
         result = motion.ik.solve({m: grasp_pose(model, m, p) for m, p in anchor.items()},
-                                 q0=motion.qpos)  # fmt: skip
+                                 q0=motion.qpos, frozen=motion.held_bases)  # fmt: skip
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
         motion.qpos = result.q.copy()

@@ -92,6 +92,13 @@ class Strategy(ABC):
     """Keys of the benchmark assumptions it uses (:class:`~clothlab.protocols.tasks.Assumption`)."""
     new_assumptions: ClassVar[tuple[str, ...]] = ()
     """Further assumptions, in words, with how they help."""
+    setup: ClassVar = None
+    """Where a pre-grasped start holds the cloth
+    (:class:`~clothlab.protocols.setup.TrialSetupCfg`); ``None``: above the table's centre."""
+
+    def trial_setup(self, start: str):
+        """The setup of a trial from ``start`` (default :attr:`setup`; override per start)."""
+        return self.setup
 
     @abstractmethod
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:

@@ -50,6 +50,11 @@ class Episode:
         motion: The team's motion planner.
         rng: The trial's random generator (sensor noise).
         sensor: The wrist sensor model.
+        solve_rate_hz: How often the held cloth's balance of forces is solved [Hz].
+        joint_torque: The joint torque sensors (Pandas).
+        backoff_max_s: After a solve that does not converge, the next waits twice as long, up
+            to this [s]; a converged one restores ``solve_rate_hz``. Only converged readings
+            count (forces, slips), so the unconverged solves skipped lose nothing usable.
     """
 
     def __init__(
@@ -60,9 +65,12 @@ class Episode:
         sensor=None,
         solve_rate_hz: float = 100.0,
         joint_torque: JointTorqueCfg | None = None,
+        backoff_max_s: float = 0.2,
     ):
         self.world, self.motion = world, motion
         self.solve_every = max(1, round(1.0 / (solve_rate_hz * world.clock.frame_dt_s)))
+        self.backoff_max = max(self.solve_every, round(backoff_max_s / world.clock.frame_dt_s))
+        self._interval, self._next_solve = self.solve_every, 0
         self.hands = {p: Hand(world, p) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
         self.equilibrium = EquilibriumSolver(world)
@@ -88,13 +96,25 @@ class Episode:
         """Plan and execute a synchronised move of the targeted tool centre points."""
         self._run(self.motion.plan(targets, frozen), sorted(targets))
 
-    def _run(self, duration: float, members: list[str]) -> None:
-        self.event("move", members=members, duration_s=duration)
+    def drive(self, goals, hold=(), **limits) -> None:
+        """Drive mobile bases to ``goals`` (:meth:`TeamMotion.plan_drive`).
+
+        The arms hold their joints, or keep the hands of the members in ``hold`` where they are.
+        """
+        for prefix, (q, _, _) in self.state.items():
+            self.state[prefix] = (q, np.zeros_like(q), np.zeros_like(q))
+        duration = self.motion.plan_drive(goals, hold=hold, **limits)
+        self._run(duration, sorted(goals), motion="drive")
+
+    def _run(self, duration: float, members: list[str], motion: str = "arms") -> None:
+        self.event("move", members=members, duration_s=duration, motion=motion)
         t0 = self.world.time_s
         while self.world.time_s - t0 < duration - 1e-9:
             t = self.world.time_s - t0 + self.world.clock.frame_dt_s
             for prefix, qva in self.motion.sample(t).items():
                 self._pose(prefix, qva)
+            for prefix, (x, y, yaw) in self.motion.sample_bases(t).items():
+                self.world.set_base_pose(prefix, float(x), float(y), float(yaw))
             self._frame()
 
     def move_path(self, paths, frozen=()) -> None:
@@ -155,11 +175,18 @@ class Episode:
         w = self.world
         groups = {h.anchor_name: h.vertices for h in self.hands.values() if h.vertices.size}
         changed = self.last_eq is None or set(groups) != set(self.last_eq.forces_N) - {"support"}
-        if groups and (changed or w.frame % self.solve_every == 0):
+        if groups and (changed or w.frame >= self._next_solve):
             v, a = self._motion()
             self.last_eq = self.equilibrium.solve(
                 groups, accelerations=a, velocities=v, warm_start=True
             )
+            # back off while the balance does not close (cloth dragged over the table, where a
+            # solve takes long and its reading is unusable); back to the full rate once it does
+            failed = not self.last_eq.converged
+            self._interval = (
+                min(2 * self._interval, self.backoff_max) if failed else self.solve_every
+            )
+            self._next_solve = w.frame + self._interval
         elif not groups:
             self.last_eq = None
         eq = self.last_eq

@@ -221,6 +221,7 @@ class IKSolver:
         targets: Mapping[str, Pose],
         q0: np.ndarray | None = None,
         frozen: Collection[str] = (),
+        stay: bool = False,
     ) -> IKResult:
         """Move the targeted frames to their target poses.
 
@@ -230,6 +231,8 @@ class IKSolver:
             q0: Start qpos (default: every arm at home); values outside the limits are clipped.
             frozen: Member prefixes whose joints are held (``"left"``), or ``"<prefix>/base"`` to
                 hold only a mobile member's base (arm-only IK). Grippers are always held.
+            stay: Pull the arms towards ``q0`` rather than home (the smallest motion: for
+                dense solves along a path).
 
         Returns:
             The result; check :attr:`IKResult.converged` and :attr:`IKResult.unreachable`.
@@ -241,7 +244,7 @@ class IKSolver:
         q, clipped = self.clip(self.team.home_qpos() if q0 is None else q0)
         self._configuration.update(q)
         tasks = [self._frame_task(site, pose) for site, pose in sites.values()]
-        self._posture.set_target(self._posture_target(q))
+        self._posture.set_target(q.copy() if stay else self._posture_target(q))
         frozen_dofs = self._frozen_dofs(set(frozen), {k.split("/")[0] for k in sites})
         constraints = [mink.DofFreezingTask(self.team.model, frozen_dofs)] if frozen_dofs else []
         for limit in self._clearance_limits:

@@ -120,6 +120,9 @@ _PANDA_X_M = 0.5
 _PANDA_WIDE_X_M = 0.8
 #: Two TIAGos on the two long sides, 0.45 m from the table edge (0.35 m), facing the table.
 _TIAGO_Y_M = TABLE.size_m[1] / 2 + 0.45
+#: The spreading layout: TIAGos 0.8 m beyond the table's short ends, in front of its front long
+#: side, both facing +y, so that they hold a 2.4 m tablecloth edge between them and drive across.
+_SPREAD_X_M, _SPREAD_Y_M = 1.40, -1.10
 
 TEAMS: dict[str, TeamCfg] = {
     t.name: t
@@ -148,6 +151,15 @@ TEAMS: dict[str, TeamCfg] = {
                 MemberCfg("right", "tiago", (0.0, _TIAGO_Y_M, 0.0), -math.pi / 2),
             ),
             description="two TIAGos on the table's long sides at y = ∓0.80 m, facing the table",
+        ),
+        TeamCfg(
+            name="tiago-pair-spread",
+            members=(
+                MemberCfg("left", "tiago", (-_SPREAD_X_M, _SPREAD_Y_M, 0.0), math.pi / 2),
+                MemberCfg("right", "tiago", (_SPREAD_X_M, _SPREAD_Y_M, 0.0), math.pi / 2),
+            ),
+            description="two TIAGos beyond the table's short ends at x = ∓1.40 m, y = -1.10 m, "
+            "both facing +y (across the table): they carry a tablecloth's long edge over it",
         ),
     )
 }

@@ -4,6 +4,10 @@ A :class:`TeamMotion` turns "both tool centre points to these poses" into joint 
 mink IK on the team's MuJoCo model finds the joint goal (warm-started from where the arms are),
 ruckig plans each arm's motion within its limits, and the arms are synchronised so that they start
 and finish together. Unreachable keyframes are refused with the IK's report, never approximated.
+
+Mobile bases move only when driven (:meth:`TeamMotion.plan_drive`: differential-drive
+trajectories, the arms holding their joints); the arm keyframes and paths solve with the bases
+held, because the world executes exactly the joint motions planned here.
 """
 
 from __future__ import annotations
@@ -32,6 +36,19 @@ class TeamMotion:
         self.cfg = cfg or TrajectoryCfg()
         self.qpos = team.home_qpos()
         self.segment: dict[str, JointTrajectory] = {}
+        self.base_segment: dict[str, np.ndarray] = {}  # member → (T, 3) base poses per period
+
+    @property
+    def held_bases(self) -> tuple[str, ...]:
+        """The ``"<prefix>/base"`` keys of the mobile members (held in every arm motion)."""
+        return tuple(f"{p}/base" for p, m in self.team.members.items() if m.base_qpos)
+
+    def base_pose(self, prefix: str) -> np.ndarray:
+        """A mobile member's base pose relative to its mount (x [m], y [m], yaw [rad])."""
+        member = self.team.member(prefix)
+        if not member.base_qpos:
+            raise ConfigError(f"{prefix!r} has a fixed base")
+        return self.qpos[list(member.base_qpos)].copy()
 
     def arm_q(self, prefix: str) -> np.ndarray:
         """Current joint positions of a member's arm (``spec.arm_joints`` order)."""
@@ -43,7 +60,7 @@ class TeamMotion:
         Raises:
             ClothlabError: A target is unreachable (the IK report is in the message).
         """
-        result = self.ik.solve(targets, q0=self.qpos, frozen=frozen)
+        result = self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases})
         if not result.converged:
             raise ClothlabError(
                 f"keyframe unreachable for {', '.join(result.unreachable) or 'the team'}: "
@@ -59,7 +76,7 @@ class TeamMotion:
                 spec.limits, np.stack([start, goal]), self.cfg, spec.arm_joints
             )
         synced = synchronize(list(trajectories.values()))
-        self.segment = dict(zip(trajectories, synced, strict=True))
+        self.segment, self.base_segment = dict(zip(trajectories, synced, strict=True)), {}
         self.qpos = qpos
         return max(t.duration_s for t in synced)
 
@@ -79,6 +96,7 @@ class TeamMotion:
         if len(lengths) != 1 or 0 in lengths:
             raise ConfigError(f"paths need the same, non-zero number of poses, got {lengths}")
         q, joint_wps = self.qpos.copy(), {p: [self.ik.arm_q(self.qpos, p)] for p in paths}
+        frozen = {*frozen, *self.held_bases}
         for k in range(lengths.pop()):
             result = self.ik.solve({p: path[k] for p, path in paths.items()}, q0=q, frozen=frozen)
             if not result.converged:
@@ -97,9 +115,112 @@ class TeamMotion:
             q[list(self.team.member(p).arm_qpos)] = wps[-1]
             trajectories[p] = plan_trajectory(spec.limits, np.stack(wps), self.cfg, spec.arm_joints)
         synced = synchronize(list(trajectories.values()))
-        self.segment = dict(zip(trajectories, synced, strict=True))
+        self.segment, self.base_segment = dict(zip(trajectories, synced, strict=True)), {}
         self.qpos = q
         return max(t.duration_s for t in synced)
+
+    def plan_drive(
+        self,
+        goals: Mapping[str, Sequence[float]],
+        hold: Sequence[str] = (),
+        hold_sample_s: float = 0.05,
+        **limits,
+    ) -> float:
+        """Plan the mobile members' bases to ``goals``, in step; returns the duration [s].
+
+        Each base turns towards its goal, drives straight and turns to the goal heading
+        (:func:`~clothlab.robots.base_motion.plan_base_trajectory`, jerk-limited); a base that
+        arrives early waits. The arms hold their joints, so what they carry moves with the base —
+        except the members in ``hold``: their tool centre points keep their world position while
+        the base moves under them (whole-body motion: the arm's IK is solved with the base at its
+        planned pose every ``hold_sample_s``, and a clamped cubic spline through those solutions
+        times the arm). A base turning in place under a hand that reaches sideways is how a
+        differential-drive robot changes heading while it holds cloth still.
+
+        Args:
+            goals: Member → goal base pose relative to its mount (x [m], y [m], yaw [rad]).
+            hold: Driven members whose hands stay where they are.
+            hold_sample_s: Period of the whole-body IK samples [s].
+            **limits: Speed, acceleration and jerk limits of ``plan_base_trajectory``.
+
+        Raises:
+            ConfigError: A member with a fixed base, no goals, or a held member not driven.
+            ClothlabError: A held hand cannot stay (out of reach, or the arm would have to move
+                faster than its joint velocity limits: drive slower).
+        """
+        from clothlab.robots.base_motion import plan_base_trajectory
+
+        if not goals:
+            raise ConfigError("plan_drive needs at least one goal")
+        if set(hold) - set(goals):
+            raise ConfigError(f"held members must be driven: {sorted(set(hold) - set(goals))}")
+        dt, states = self.cfg.control_dt_s, {}
+        for p, goal in goals.items():
+            states[p] = plan_base_trajectory(self.base_pose(p), goal, dt_s=dt, **limits)
+        n = max(len(s) for s in states.values())
+        for p, s in states.items():
+            states[p] = np.concatenate([s, np.repeat(s[-1:], n - len(s), axis=0)])
+        arms = {p: self._hold_hand(p, states[p], hold_sample_s) for p in hold}
+        for p in goals:
+            self.qpos[list(self.team.member(p).base_qpos)] = states[p][-1]
+        for p, traj in arms.items():
+            self.qpos[list(self.team.member(p).arm_qpos)] = traj.position[-1]
+        self.segment, self.base_segment = arms, states
+        return (n - 1) * dt
+
+    def tool_position(self, prefix: str) -> np.ndarray:
+        """A member's tool centre point in the world for the planned joints [m]."""
+        import mujoco
+
+        data = self.team.data
+        data.qpos[:] = self.qpos
+        mujoco.mj_kinematics(self.team.model, data)
+        return data.site_xpos[self.team.model.site(self.team.member(prefix).ee_site).id].copy()
+
+    def _hold_hand(self, prefix: str, bases: np.ndarray, sample_s: float) -> JointTrajectory:
+        """The arm motion that keeps ``prefix``'s hand still while its base follows ``bases``."""
+        from scipy.interpolate import CubicSpline
+
+        dt, member = self.cfg.control_dt_s, self.team.member(prefix)
+        target = Pose(tuple(float(v) for v in self.tool_position(prefix)), None)
+        step = max(1, round(sample_s / dt))
+        idx = np.unique(np.r_[np.arange(0, len(bases), step), len(bases) - 1])
+        q, arm = self.qpos.copy(), [self.arm_q(prefix)]
+        for k in idx[1:]:
+            q[list(member.base_qpos)] = bases[k]
+            result = self.ik.solve({prefix: target}, q0=q, frozen=self.held_bases, stay=True)
+            if not result.converged:
+                raise ClothlabError(
+                    f"{prefix}: the hand cannot stay at {target.position_m} while the base "
+                    f"drives (at {k * dt:.2f} s: position error "
+                    f"{result.position_error_m[prefix]:.3f} m)"
+                )
+            q = result.q.copy()
+            arm.append(self._clip(prefix, self.ik.arm_q(q, prefix)))
+        t = np.arange(len(bases)) * dt
+        spline = CubicSpline(idx * dt, np.stack(arm), bc_type="clamped")
+        vel = spline(t, 1)
+        v_max = np.asarray(member.spec.limits.velocity)
+        if (np.abs(vel) > v_max).any():
+            worst = int(np.argmax((np.abs(vel) / v_max).max(axis=0)))
+            raise ClothlabError(
+                f"{prefix}: holding the hand still needs joint {member.spec.arm_joints[worst]} "
+                f"faster than its limit ({np.abs(vel[:, worst]).max():.2f} > "
+                f"{v_max[worst]:.2f}); drive slower"
+            )
+        acc = spline(t, 2)
+        return JointTrajectory(
+            time_s=t, position=spline(t), velocity=vel, acceleration=acc,
+            jerk=np.zeros_like(acc), duration_s=float(t[-1]), joint_names=member.spec.arm_joints,
+        )  # fmt: skip
+
+    def sample_bases(self, t: float) -> dict[str, np.ndarray]:
+        """The driven bases' poses ``t`` s into the segment (relative to their mounts)."""
+        out = {}
+        for p, s in self.base_segment.items():
+            k = min(max(round(t / self.cfg.control_dt_s), 0), len(s) - 1)
+            out[p] = s[k]
+        return out
 
     def _clip(self, prefix: str, q: np.ndarray) -> np.ndarray:
         """Joint positions kept a small margin inside the limits (IK may end on one)."""

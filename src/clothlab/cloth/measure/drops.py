@@ -169,11 +169,24 @@ def drop_length(
     return float(np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1).sum())
 
 
+def mesh_edge_tolerance(positions: np.ndarray, faces: np.ndarray, floor_m: float = 0.03) -> float:
+    """How close a draped mesh's section passes the table edge, at worst [m].
+
+    A mesh drapes over the edge with straight triangle edges: a chord of length ``L`` across
+    the right-angled edge passes up to ``L / 2`` from it. The tolerance is half the longest
+    mesh edge, at least ``floor_m`` (a coarse tablecloth's 10 cm cells need about 7 cm).
+    """
+    pos, tri = _check_state(positions, faces)
+    e = np.concatenate([pos[tri[:, 1]] - pos[tri[:, 0]], pos[tri[:, 2]] - pos[tri[:, 1]],
+                        pos[tri[:, 0]] - pos[tri[:, 2]]])  # fmt: skip
+    return max(floor_m, 0.5 * float(np.linalg.norm(e, axis=1).max()))
+
+
 def drop_lengths(
     positions: np.ndarray,
     faces: np.ndarray,
     table: TableCfg,
-    edge_tolerance_m: float = 0.03,
+    edge_tolerance_m: float | None = None,
     corner_inset_m: float = 0.0,
 ) -> dict[str, float | None]:
     """The six drop lengths h1 … h6 [m] (``None`` where the cloth does not hang over the edge).
@@ -182,9 +195,11 @@ def drop_lengths(
         positions: ``(N, 3)`` world vertex positions, z up [m].
         faces: ``(F, 3)`` triangle vertex indices.
         table: The table the cloth lies on.
-        edge_tolerance_m: See :func:`drop_length` [m].
+        edge_tolerance_m: See :func:`drop_length` [m]; default :func:`mesh_edge_tolerance`.
         corner_inset_m: See :func:`drop_stations` [m].
     """
+    if edge_tolerance_m is None:
+        edge_tolerance_m = mesh_edge_tolerance(positions, faces)
     return {
         st.name: drop_length(positions, faces, st, table.height_m, edge_tolerance_m)
         for st in drop_stations(table, corner_inset_m)

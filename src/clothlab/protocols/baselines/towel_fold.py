@@ -9,7 +9,14 @@ grasped corners. This counterpart does the same with a scripted motion:
   fold: both hands swing the held edge over an arc onto the opposite edge and release it.
 - **ft** (flat on the table): GR1 and GR2 pinch the two corners of the front long edge — found
   from the towel's known position and size — then the same fold.
-- **pg1** and **cr** are not attempted: the phases are recorded and judged as failures.
+- **pg1** (the left robot holds the long edge's first corner, the towel hanging below it):
+  GR2 — the right hand pinches the towel near the long edge's other corner: where the towel
+  reaches farthest towards it in the top view, at the height the towel's size gives (a cloth
+  hung from a corner hangs with its diagonal vertical), 5 cm inside; then MAN — the hands spread
+  the long edge horizontally above the table, and go on as from pg2.
+- **cr** (crumpled on the table): GR1 — the left hand pinches the seen towel point nearest its
+  robot and lifts it to the pg1 hold; then as pg1. A towel lifted by an arbitrary point does not
+  hang from a corner, so GR2 is expected to miss (the paper's baseline did not attempt cr).
 - **Folds 2 and 3** halve the towel's length: the hand at the far end must carry both layers'
   corners past the other end. The strategy plans it; on the Panda pair the waypoints are beyond
   the arms' reach, the IK says so, and the phase fails — as the real baseline reported only the
@@ -29,6 +36,7 @@ from typing import ClassVar
 import numpy as np
 
 from clothlab.errors import ClothlabError
+from clothlab.protocols.setup import TrialSetupCfg
 from clothlab.protocols.strategy import Strategy, TrialRun
 
 _UP = np.array([0.0, 0.0, 1.0])
@@ -50,24 +58,47 @@ class StrategyTowelFold(Strategy):
     edge_inset_m = 0.01
     """A corner is put down this far inside the far edge seen by the camera [m]."""
 
+    pg1_setup = TrialSetupCfg(pg1_offset_m=0.10, hold_height_max_m=0.45)
+    """pg1: the held corner 0.05 m left of the table centre and 0.50 m above it, so that the other
+    corner of its long edge hangs within both arms' reach."""
+    hold_height_m = 0.50
+    """pg1/cr: height of the first hand above the table top while the towel hangs from it [m]."""
+    corner_inset_m = 0.03
+    """pg1/cr: the right hand's hold is taken as this far inside the corner [m]."""
+    swing_wait_s = 1.5
+    """pg1/cr: the towel hanging from one hand is left this long to stop swinging [s]."""
+    gr2_inset_m = 0.05
+    """pg1/cr: GR2 aims this far from the corner towards the holding hand, inside the cloth [m]."""
+
+    def trial_setup(self, start: str):
+        """pg1 holds its corner where both arms reach (:attr:`pg1_setup`)."""
+        return self.pg1_setup if start == "pg1" else self.setup
+
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
-        """First and second grasp on the front long edge's corners (material (u, v) from -u-v)."""
-        return {"GR1": (0.0, 0.0), "GR2": (1.0, 0.0), "fold 2": (1.0, 1.0)}
+        """First and second grasp on the front long edge's corners (material (u, v) from -u-v).
+
+        From cr the first grasp is wherever the towel is nearest the robot (not planned).
+        """
+        grasps = {"GR1": (0.0, 0.0), "GR2": (1.0, 0.0), "fold 2": (1.0, 1.0)}
+        if start == "cr":
+            del grasps["GR1"]
+        return grasps
 
     def run(self, trial: TrialRun) -> None:
         """All phases of all segments; stops at the first phase it cannot do."""
-        if trial.start in ("pg1", "cr"):
-            for p in trial.phases(0):
-                with trial.phase(p, 0):
-                    pass  # not attempted: judged as failed
-            return
         length, width = trial.knowledge.cloth_size_m()
         table = trial.knowledge.table()
         z0 = table.height_m + self.lift_m
         if trial.start == "ft" and not self._grasp_front_edge(trial):
             return
+        if trial.start == "cr" and not self._pick_up(trial, table):
+            return
+        if trial.start in ("pg1", "cr") and not self._second_corner(trial, length, width, table):
+            return
         with trial.phase("MAN", 0):
-            if trial.start == "pg2":
+            if trial.start in ("pg1", "cr"):
+                self._spread_edge(trial, length, width, table)
+            if trial.start != "ft":
                 self._lay(trial, width, z0)
             starts = trial.observe().tool_positions_m
             targets = self._fold_targets(trial, width)
@@ -155,6 +186,73 @@ class StrategyTowelFold(Strategy):
                 except ClothlabError:
                     return False
         return True
+
+    def _pick_up(self, trial: TrialRun, table) -> bool:
+        """GR1 from cr: pinch the seen towel point nearest the left robot, lift it to the hold."""
+        from clothlab.protocols.baselines.vision import nearest_cloth_point
+
+        ep = trial.episode
+        with trial.phase("GR1", 0):
+            base = ep.motion.team.member("left").cfg.base_xyz_m
+            xy = nearest_cloth_point(trial.observe(), base[:2])
+            if xy is None:
+                return False
+            p = np.array([xy[0], xy[1], table.height_m + 0.005])
+            try:
+                ep.move(self._poses(trial, {"left": p + 0.08 * _UP}))
+                ep.move(self._poses(trial, {"left": p}))
+                if not ep.close("left"):
+                    return False
+                ep.move(self._poses(trial, {"left": p + 0.10 * _UP}))
+                hold = np.array([-0.05, 0.0, table.height_m + self.hold_height_m])
+                ep.move(self._poses(trial, {"left": hold}))
+            except ClothlabError as error:
+                ep.event("unreachable", phase="GR1", segment=0, error=str(error)[:300])
+                return False
+            ep.wait(0.5)
+        return True
+
+    def _second_corner(self, trial: TrialRun, length: float, width: float, table) -> bool:
+        """GR2 from a towel hanging from one corner: pinch the long edge's other corner.
+
+        The corner is where the towel reaches farthest towards the right robot in the top view;
+        its height is the hanging diagonal's (the towel's size), no lower than the table.
+        """
+        from clothlab.protocols.baselines.vision import extreme_cloth_point
+
+        ep = trial.episode
+        with trial.phase("GR2", 0):
+            hand = trial.observe().tool_positions_m["left"]
+            theta = np.arctan2(width, length)  # the diagonal hangs vertically
+            corner = hand + length * np.array([np.sin(theta), 0.0, -np.cos(theta)])
+            corner[2] = max(corner[2], table.height_m + 0.02)
+            side = np.array([0.10, 0.0, 0.0])  # approach along the sheet, from the right
+            try:
+                ep.move(self._poses(trial, {"right": corner + 2.0 * side}))
+                ep.wait(self.swing_wait_s)  # let the hanging towel stop swinging, then look
+                seen = extreme_cloth_point(trial.observe(), (1.0, 0.0))  # the towel's +x end
+                if seen is not None:
+                    corner[:2] = seen
+                inward = hand - corner
+                p = corner + self.gr2_inset_m * inward / np.linalg.norm(inward)
+                if corner[2] < table.height_m + 0.05:  # the corner lies on the table: pinch
+                    p[2], side = table.height_m + 0.005, 0.08 * _UP  # it from above
+                ep.move(self._poses(trial, {"right": p + side}))
+                ep.move(self._poses(trial, {"right": p}))
+                if not ep.close("right"):
+                    return False
+            except ClothlabError as error:
+                ep.event("unreachable", phase="GR2", segment=0, error=str(error)[:300])
+                return False
+        return True
+
+    def _spread_edge(self, trial: TrialRun, length: float, width: float, table) -> None:
+        """Hold the long edge horizontally above the table centre (the pg2 hold)."""
+        z = table.height_m + min(width + 0.08, self.hold_height_m)
+        half = 0.5 * length - self.corner_inset_m
+        trial.episode.move(self._poses(trial, {"left": np.array([-half, 0.0, z]),
+                                               "right": np.array([half, 0.0, z])}))  # fmt: skip
+        trial.episode.wait(0.5)
 
     def _fold_length(self, trial: TrialRun, length: float, width: float, z0: float) -> None:
         """Folds 2 and 3: the far-end hand grasps the stacked corners and carries them over."""
