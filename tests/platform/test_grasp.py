@@ -74,8 +74,9 @@ def test_pads_between_vertices_pinch_the_triangle_they_close_on():
     a, b, c = q[tri]
     lam = np.linalg.lstsq(np.c_[a[:2] - c[:2], b[:2] - c[:2]], tool[:2] - c[:2], rcond=None)[0]
     assert (lam >= -1e-9).all() and lam.sum() <= 1 + 1e-9
-    assert captured_surface(q, mesh.faces, tool + [0, 0, 0.05], down, cfg).size == 0  # too high
-    off = tool + [2.0, 0.0, 0.0]  # beyond the cloth
+    high = tool + np.array([0.0, 0.0, 0.05])  # 5.5 cm above the cloth: beyond the pads
+    assert captured_surface(q, mesh.faces, high, down, cfg).size == 0
+    off = tool + np.array([2.0, 0.0, 0.0])  # beyond the cloth
     assert captured_surface(q, mesh.faces, off, down, cfg).size == 0
     # the closest point of a triangle: inside it, on an edge, at a corner
     t = np.array([[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]])
