@@ -81,3 +81,13 @@ def test_a_successful_fold_counts_its_grasps_as_made():
     grasps = {"GR1": {"left": 3}, "GR2": {"left": 3, "right": 0}}
     seg = judge_trial(_recording(_folded(), start="ft", grasps=grasps)).segments[0]
     assert seg.phases == {"GR1": 1, "GR2": 1, "MAN": 1}  # the benchmark's rule
+
+
+def test_an_empty_close_is_noted_in_its_phase():
+    mesh = rectangle_mesh(L, W, 10)
+    flat = np.c_[mesh.rest_uv, np.full(mesh.vertex_count, TOP + 0.004)]
+    rec = _recording(flat, start="ft", grasps={"GR1": {"left": 0}})
+    rec.add_event(0.5, "close", member="left", captured=0)
+    seg = judge_trial(rec).segments[0]
+    assert "in GR1: the left gripper caught nothing" in seg.notes
+    assert seg.phases["GR1"] == 0

@@ -193,8 +193,16 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
 
 
 def _strategy_notes(rec, seg: int) -> list[str]:
-    """What the strategy reported for a segment (an unreachable grasp, an error), shortened."""
+    """What happened to a segment's grasps (an empty close, an unreachable pose, an error)."""
     out = []
+    for (s, phase), ev in phase_events(rec).items():
+        if s != seg or "phase_start" not in ev:
+            continue
+        t0 = ev["phase_start"].time_s
+        t1 = ev["phase_end"].time_s if "phase_end" in ev else float("inf")
+        for e in rec.events:
+            if e.kind == "close" and not e.detail.get("captured") and t0 <= e.time_s <= t1:
+                out.append(f"in {phase}: the {e.detail['member']} gripper caught nothing")
     for e in rec.events:
         if e.kind in ("unreachable", "strategy_error") and e.detail.get("segment", seg) == seg:
             where = f" in {e.detail['phase']}" if "phase" in e.detail else ""

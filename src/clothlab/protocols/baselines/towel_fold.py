@@ -59,10 +59,9 @@ class StrategyTowelFold(Strategy):
     """A corner is put down this far inside the far edge seen by the camera [m]."""
 
     pg1_setup = TrialSetupCfg(pg1_offset_m=0.10, hold_height_max_m=0.45)
-    """pg1: the held corner 0.05 m left of the table centre and 0.50 m above it, so that the other
-    corner of its long edge hangs within both arms' reach."""
-    hold_height_m = 0.50
-    """pg1/cr: height of the first hand above the table top while the towel hangs from it [m]."""
+    """pg1 (and cr, after GR1): the held corner 0.10 m left of the table centre and 0.45 m above
+    it, where both arms reach and the other corner of its long edge hangs within the right
+    arm's reach."""
     corner_inset_m = 0.03
     """pg1/cr: the right hand's hold is taken as this far inside the corner [m]."""
     swing_wait_s = 1.5
@@ -204,7 +203,8 @@ class StrategyTowelFold(Strategy):
                 if not ep.close("left"):
                     return False
                 ep.move(self._poses(trial, {"left": p + 0.10 * _UP}))
-                hold = np.array([-0.05, 0.0, table.height_m + self.hold_height_m])
+                cfg = self.pg1_setup
+                hold = np.array([-cfg.pg1_offset_m, 0.0, table.height_m + cfg.hold_height_max_m])
                 ep.move(self._poses(trial, {"left": hold}))
             except ClothlabError as error:
                 ep.event("unreachable", phase="GR1", segment=0, error=str(error)[:300])
@@ -248,7 +248,7 @@ class StrategyTowelFold(Strategy):
 
     def _spread_edge(self, trial: TrialRun, length: float, width: float, table) -> None:
         """Hold the long edge horizontally above the table centre (the pg2 hold)."""
-        z = table.height_m + min(width + 0.08, self.hold_height_m)
+        z = table.height_m + min(width + 0.08, self.pg1_setup.hold_height_max_m)
         half = 0.5 * length - self.corner_inset_m
         trial.episode.move(self._poses(trial, {"left": np.array([-half, 0.0, z]),
                                                "right": np.array([half, 0.0, z])}))  # fmt: skip

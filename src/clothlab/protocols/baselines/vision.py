@@ -42,23 +42,25 @@ def far_edge_y(obs, x_m: float, from_y_m: float, band_m: float = 0.01) -> float 
     return float(y.max()) if y.size else None
 
 
-def nearest_cloth_point(obs, xy_m) -> np.ndarray | None:
-    """World x, y of the seen cloth pixel nearest to ``xy_m`` [m], or None if no cloth is seen."""
+def cloth_points(obs) -> np.ndarray:
+    """``(K, 2)`` world x, y of the centres of the pixels that see cloth [m]."""
     mask, mpp = cloth_mask(obs.top_view), obs.top_view_mpp
     rows, cols = np.nonzero(mask)
-    if not rows.size:
-        return None
     x0, y0 = obs.top_view_origin_m
-    pts = np.c_[x0 + (cols + 0.5) * mpp, y0 - (rows + 0.5) * mpp]
+    return np.c_[x0 + (cols + 0.5) * mpp, y0 - (rows + 0.5) * mpp]
+
+
+def nearest_cloth_point(obs, xy_m) -> np.ndarray | None:
+    """World x, y of the seen cloth pixel nearest to ``xy_m`` [m], or None if no cloth is seen."""
+    pts = cloth_points(obs)
+    if not len(pts):
+        return None
     return pts[np.argmin(np.linalg.norm(pts - np.asarray(xy_m, dtype=float), axis=1))]
 
 
 def extreme_cloth_point(obs, direction_xy) -> np.ndarray | None:
     """World x, y of the seen cloth pixel farthest along ``direction_xy`` [m], or None."""
-    mask, mpp = cloth_mask(obs.top_view), obs.top_view_mpp
-    rows, cols = np.nonzero(mask)
-    if not rows.size:
+    pts = cloth_points(obs)
+    if not len(pts):
         return None
-    x0, y0 = obs.top_view_origin_m
-    pts = np.c_[x0 + (cols + 0.5) * mpp, y0 - (rows + 0.5) * mpp]
     return pts[np.argmax(pts @ np.asarray(direction_xy, dtype=float))]
