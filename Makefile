@@ -21,9 +21,12 @@ demo: install ## a short protocol suite and every start configuration (CPU, coar
 test: install ## the fast test suite (what CI runs)
 	$(BIN)/python -m pytest
 
-test-all: install ## everything but GPU tests, the slow ones included (installs chromium if missing)
+test-all: install ## everything but GPU tests, the slow ones included (installs chromium, LibreOffice if missing)
 	@command -v chromium >/dev/null || (apt-get install -y -q chromium >/dev/null || \
 		sudo apt-get install -y -q chromium >/dev/null || echo "chromium not installed: the browser test will fail")
+	@command -v soffice >/dev/null || (apt-get install -y -q --no-install-recommends libreoffice-calc >/dev/null || \
+		sudo apt-get install -y -q --no-install-recommends libreoffice-calc >/dev/null || \
+		echo "LibreOffice not installed: the spreadsheet recompute test will fail")
 	$(BIN)/python -m pytest -m "not gpu"
 
 bench: install ## cloth throughput, held-cloth sensing, control cost; results under benchmarks/results/
