@@ -145,6 +145,16 @@ class TrialRun:
             ep.rec.add_snapshot(ep.world.time_s + 1e-9, ep.world.positions())
             ep.event("phase_end", phase=name, segment=segment, holding=holding)
 
+    def grasp_poses(self, points) -> dict:
+        """Member → the tool pose that pinches cloth at its point (world [m]).
+
+        See :func:`clothlab.robots.motion.grasp_pose`.
+        """
+        from clothlab.robots.motion import grasp_pose
+
+        model = self.episode.motion.team
+        return {m: grasp_pose(model, m, p) for m, p in points.items()}
+
     def observe(self) -> Observation:
         """The robots' perception now."""
         from clothlab.cloth.measure.topview import render_top_view

@@ -99,9 +99,8 @@ class StrategyTableclothSpread(Strategy):
     def run(self, trial: TrialRun) -> None:
         """pg2: MAN — carry the held edge across, lay it a side drop past the far side, release."""
         table = trial.knowledge.table()
-        _, width = trial.knowledge.cloth_size_m()
+        length, width = trial.knowledge.cloth_size_m()
         drop = 0.5 * (width - table.width_m)  # a centred spread hangs this far on each side
-        length, _ = trial.knowledge.cloth_size_m()
         if trial.start == "pg1" and not self._trace_edge(trial, length, width):
             return
         with trial.phase("MAN", 0):
@@ -113,12 +112,6 @@ class StrategyTableclothSpread(Strategy):
             self._release(trial)
 
     # -- motions -------------------------------------------------------------------------------
-
-    def _poses(self, trial: TrialRun, points: dict[str, np.ndarray]):
-        from clothlab.robots.motion import grasp_pose
-
-        model = trial.episode.motion.team
-        return {m: grasp_pose(model, m, p) for m, p in points.items()}
 
     def _mount_goal(self, trial: TrialRun, member: str, xy, heading: float):
         """A base goal relative to the member's mount from a world position and heading."""
@@ -146,7 +139,7 @@ class StrategyTableclothSpread(Strategy):
             y_base = float(p[1]) - self.station_reach_m
             try:
                 ep.drive({"right": self._mount_goal(trial, "right", (p[0] + 0.1, y_base), 0.0)})
-                ep.move(self._poses(trial, {"right": p}))
+                ep.move(trial.grasp_poses({"right": p}))
                 ep.hands["right"].set_grip(self.trace_grip_n, slip="slide")
                 if not ep.close("right"):
                     return False
@@ -170,7 +163,7 @@ class StrategyTableclothSpread(Strategy):
         hands = trial.observe().tool_positions_m
         y, z = np.mean([p[1] for p in hands.values()]), np.mean([p[2] for p in hands.values()])
         half = 0.5 * length
-        trial.episode.move(self._poses(trial, {"left": np.array([-half, y, z]),
+        trial.episode.move(trial.grasp_poses({"left": np.array([-half, y, z]),
                                                "right": np.array([half, y, z])}))  # fmt: skip
         trial.episode.wait(0.5)
 
@@ -193,7 +186,7 @@ class StrategyTableclothSpread(Strategy):
         goal = {m: np.array([p[0], y, z]) for m, p in hands.items()}
         s = np.linspace(0.0, 1.0, self.lay_points + 1)[1:]
         paths = {
-            m: [self._poses(trial, {m: p + k * (goal[m] - p)})[m] for k in s]
+            m: [trial.grasp_poses({m: p + k * (goal[m] - p)})[m] for k in s]
             for m, p in hands.items()
         }
         trial.episode.move_path(paths)
@@ -229,5 +222,5 @@ class StrategyTableclothSpread(Strategy):
         ep.wait(0.3)
         hands = trial.observe().tool_positions_m
         away = {m: p + np.array([0.0, -0.10, 0.15]) for m, p in hands.items()}  # up, back
-        ep.move(self._poses(trial, away))
+        ep.move(trial.grasp_poses(away))
         ep.wait(self.settle_s)

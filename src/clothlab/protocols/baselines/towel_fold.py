@@ -107,12 +107,6 @@ class StrategyTowelFold(Strategy):
 
     # -- motions -------------------------------------------------------------------------------
 
-    def _poses(self, trial: TrialRun, points: dict[str, np.ndarray]):
-        from clothlab.robots.motion import grasp_pose
-
-        model = trial.episode.motion.team
-        return {m: grasp_pose(model, m, p) for m, p in points.items()}
-
     def _fold_targets(self, trial: TrialRun, width: float) -> dict[str, np.ndarray]:
         """Where each hand puts its corner: just inside the far edge seen in the top view.
 
@@ -132,10 +126,10 @@ class StrategyTowelFold(Strategy):
         ep = trial.episode
         hands = trial.observe().tool_positions_m
         far = {m: np.array([p[0], 0.5 * width, z0 + width - 0.02]) for m, p in hands.items()}
-        ep.move(self._poses(trial, far))
+        ep.move(trial.grasp_poses(far))
         s = np.linspace(0.0, 1.0, 8)[1:]
         paths = {
-            m: [self._poses(trial, {m: p + np.array([0.0, -width * k, -(width - 0.02) * k])})[m]
+            m: [trial.grasp_poses({m: p + np.array([0.0, -width * k, -(width - 0.02) * k])})[m]
                 for k in s]
             for m, p in far.items()
         }  # fmt: skip
@@ -150,7 +144,7 @@ class StrategyTowelFold(Strategy):
             mid, half = 0.5 * (a + b), 0.5 * (b - a)
             pts = [mid + np.cos(t) * half + (np.sin(t) * np.linalg.norm(half)) * _UP for t in theta]
             pts[-1] = np.array([b[0], b[1], z0])
-            paths[m] = [self._poses(trial, {m: p})[m] for p in pts]
+            paths[m] = [trial.grasp_poses({m: p})[m] for p in pts]
         trial.episode.move_path(paths)
 
     def _release(self, trial: TrialRun) -> None:
@@ -159,7 +153,7 @@ class StrategyTowelFold(Strategy):
             ep.open(m)
         ep.wait(0.3)
         up = {m: p + 0.10 * _UP for m, p in trial.observe().tool_positions_m.items()}
-        ep.move(self._poses(trial, up))
+        ep.move(trial.grasp_poses(up))
         ep.wait(0.5)
 
     def _grasp_front_edge(self, trial: TrialRun) -> bool:
@@ -177,11 +171,11 @@ class StrategyTowelFold(Strategy):
             with trial.phase(phase, 0):
                 try:
                     p = corner[member]
-                    ep.move(self._poses(trial, {member: p + 0.08 * _UP}))
-                    ep.move(self._poses(trial, {member: p}))
+                    ep.move(trial.grasp_poses({member: p + 0.08 * _UP}))
+                    ep.move(trial.grasp_poses({member: p}))
                     if not ep.close(member):
                         return False
-                    ep.move(self._poses(trial, {member: p + 0.02 * _UP}))
+                    ep.move(trial.grasp_poses({member: p + 0.02 * _UP}))
                 except ClothlabError:
                     return False
         return True
@@ -198,14 +192,14 @@ class StrategyTowelFold(Strategy):
                 return False
             p = np.array([xy[0], xy[1], table.height_m + 0.005])
             try:
-                ep.move(self._poses(trial, {"left": p + 0.08 * _UP}))
-                ep.move(self._poses(trial, {"left": p}))
+                ep.move(trial.grasp_poses({"left": p + 0.08 * _UP}))
+                ep.move(trial.grasp_poses({"left": p}))
                 if not ep.close("left"):
                     return False
-                ep.move(self._poses(trial, {"left": p + 0.10 * _UP}))
+                ep.move(trial.grasp_poses({"left": p + 0.10 * _UP}))
                 cfg = self.pg1_setup
                 hold = np.array([-cfg.pg1_offset_m, 0.0, table.height_m + cfg.hold_height_max_m])
-                ep.move(self._poses(trial, {"left": hold}))
+                ep.move(trial.grasp_poses({"left": hold}))
             except ClothlabError as error:
                 ep.event("unreachable", phase="GR1", segment=0, error=str(error)[:300])
                 return False
@@ -228,7 +222,7 @@ class StrategyTowelFold(Strategy):
             corner[2] = max(corner[2], table.height_m + 0.02)
             side = np.array([0.10, 0.0, 0.0])  # approach along the sheet, from the right
             try:
-                ep.move(self._poses(trial, {"right": corner + 2.0 * side}))
+                ep.move(trial.grasp_poses({"right": corner + 2.0 * side}))
                 ep.wait(self.swing_wait_s)  # let the hanging towel stop swinging, then look
                 seen = extreme_cloth_point(trial.observe(), (1.0, 0.0))  # the towel's +x end
                 if seen is not None:
@@ -237,8 +231,8 @@ class StrategyTowelFold(Strategy):
                 p = corner + self.gr2_inset_m * inward / np.linalg.norm(inward)
                 if corner[2] < table.height_m + 0.05:  # the corner lies on the table: pinch
                     p[2], side = table.height_m + 0.005, 0.08 * _UP  # it from above
-                ep.move(self._poses(trial, {"right": p + side}))
-                ep.move(self._poses(trial, {"right": p}))
+                ep.move(trial.grasp_poses({"right": p + side}))
+                ep.move(trial.grasp_poses({"right": p}))
                 if not ep.close("right"):
                     return False
             except ClothlabError as error:
@@ -250,7 +244,7 @@ class StrategyTowelFold(Strategy):
         """Hold the long edge horizontally above the table centre (the pg2 hold)."""
         z = table.height_m + min(width + 0.08, self.pg1_setup.hold_height_max_m)
         half = 0.5 * length - self.corner_inset_m
-        trial.episode.move(self._poses(trial, {"left": np.array([-half, 0.0, z]),
+        trial.episode.move(trial.grasp_poses({"left": np.array([-half, 0.0, z]),
                                                "right": np.array([half, 0.0, z])}))  # fmt: skip
         trial.episode.wait(0.5)
 
@@ -261,8 +255,8 @@ class StrategyTowelFold(Strategy):
             with trial.phase("GR1", seg):
                 corner = np.array([0.5 * length - 0.01, 0.5 * width - 0.01, z0 - self.lift_m])
                 try:
-                    ep.move(self._poses(trial, {"right": corner + 0.08 * _UP}))
-                    ep.move(self._poses(trial, {"right": corner}))
+                    ep.move(trial.grasp_poses({"right": corner + 0.08 * _UP}))
+                    ep.move(trial.grasp_poses({"right": corner}))
                     ep.close("right")
                 except ClothlabError as error:
                     ep.event("unreachable", phase="GR1", segment=seg, error=str(error)[:300])
@@ -270,7 +264,7 @@ class StrategyTowelFold(Strategy):
             with trial.phase("GR2", seg):
                 other = corner - np.array([0.0, 0.5 * width - 0.02, 0.0])
                 try:  # the left arm would have to reach the same end of the towel
-                    ep.move(self._poses(trial, {"left": other}))
+                    ep.move(trial.grasp_poses({"left": other}))
                 except ClothlabError as error:
                     ep.event("unreachable", phase="GR2", segment=seg, error=str(error)[:300])
                     ep.open("right")
