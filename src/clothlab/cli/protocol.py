@@ -66,9 +66,10 @@ def run_list(args: argparse.Namespace) -> int:
         print(f"{n:<11} {t['title']}; starts {', '.join(t['starts'])}; "
               f"objects {', '.join(t['objects'])}")  # fmt: skip
     print()
+    width = max(map(len, strats))
     for n, c in strats.items():
         supports = "; ".join(f"{t}: {', '.join(v)}" for t, v in c["supports"].items())
-        print(f"{n:<11} {c['description']} [{c['team']}] ({supports})")
+        print(f"{n:<{width}} {c['description']} [{c['team']}] ({supports})")
     return 0
 
 
