@@ -80,12 +80,15 @@ class Hand:
         p, r = self.tool_pose()
         self.world.move_anchor(self.anchor_name, p + self._local @ r.T)
 
-    def check_slip(self, hold_force_n: np.ndarray) -> bool:
-        """Let go if the hold's in-plane force exceeds ``2 μ F_g``; returns True on a slip."""
+    def check_slip(self, hold_force_n: np.ndarray, margin_n: float = 0.0) -> bool:
+        """Let go if the hold's in-plane force exceeds ``2 μ F_g`` (plus ``margin_n``).
+
+        Returns True on a slip. ``margin_n`` is how uncertain the reading is [N].
+        """
         if not self.vertices.size:
             return False
         _, r = self.tool_pose()
-        if not slips(hold_force_n, r, self.bound_n):
+        if not slips(hold_force_n, r, self.bound_n + margin_n):
             return False
         self.slips += 1
         self._let_go()

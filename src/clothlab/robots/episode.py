@@ -194,10 +194,13 @@ class Episode:
         for prefix, hand in self.hands.items():
             p, r = hand.sensor_pose()
             truth[prefix] = (r, wrench_on_hand(eq, hand.anchor_name, p, r) if eq else np.zeros(6))
-            # only a converged reading may decide a slip (see docs/forces.md, limits)
-            held = eq is not None and eq.converged and hand.anchor_name in eq.forces_N
-            if held and hand.check_slip(eq.forces_N[hand.anchor_name]):
-                self.event("slip", member=prefix, bound_n=hand.bound_n)
+            # a converged reading decides a slip; an unconverged one only where its hold force
+            # exceeds the bound by more than the force its balance leaves unexplained (a gross
+            # overload: a loose pinch dragged along cloth; see docs/robots.md, grasping)
+            held = eq is not None and hand.anchor_name in eq.forces_N
+            margin = 0.0 if held and eq.converged else (eq.balance_error_N if held else 0.0)
+            if held and hand.check_slip(eq.forces_N[hand.anchor_name], margin):
+                self.event("slip", member=prefix, bound_n=hand.bound_n, converged=eq.converged)
         ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
         for k in range(ticks):  # every control tick is a sensor sample (1 kHz)
             self.last_sample = self._tick(truth, eq)

@@ -85,6 +85,9 @@ class StrategyTableclothSpread(Strategy):
     (slip bound ``2 μ F_g`` = 8 N) ..."""
     trace_speed_m_s = 0.2
     """... driving at this speed [m/s]."""
+    turn_rate_rad_s = 0.2
+    """pg1: the tracing robot turns this fast under its held hand (TIAGo's torso, 0.07 m/s,
+    limits the whole-body motion: 0.3 rad/s needed it slightly faster) [rad/s]."""
     station_reach_m = 0.50
     """pg1: the tracing robot drives with its hand this far to its left [m]."""
 
@@ -152,7 +155,7 @@ class StrategyTableclothSpread(Strategy):
                     return False
                 here = ep.motion.base_pose("right")
                 turned = (here[0], here[1], here[2] + 0.5 * np.pi)
-                ep.drive({"right": turned}, hold=["right"], w_max_rad_s=0.3)
+                ep.drive({"right": turned}, hold=["right"], w_max_rad_s=self.turn_rate_rad_s)
             except ClothlabError as error:
                 ep.event("unreachable", phase="GR2", segment=0, error=str(error)[:300])
                 return False
