@@ -134,6 +134,9 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
             if not ep.close(m):
                 raise ClothlabError(f"{m}: the gripper caught nothing at the {start} hold")
         ep.wait(cfg.settle_s)
+        lost = [m for m in grasped if not ep.hands[m].vertices.size]
+        if lost:
+            raise ClothlabError(f"{', '.join(lost)}: lost the {start} hold while it settled")
         ep.rec = type(ep.rec)()  # the trial's record starts now
     return ep, grasped
 

@@ -194,11 +194,13 @@ class Episode:
         for prefix, hand in self.hands.items():
             p, r = hand.sensor_pose()
             truth[prefix] = (r, wrench_on_hand(eq, hand.anchor_name, p, r) if eq else np.zeros(6))
-            # a converged reading decides a slip; an unconverged one only where its hold force
-            # exceeds the bound by more than the force its balance leaves unexplained (a gross
-            # overload: a loose pinch dragged along cloth; see docs/robots.md, grasping)
+            # a converged reading decides a slip; for a loose sliding pinch also an unconverged
+            # one whose hold force exceeds the bound by more than the force its balance leaves
+            # unexplained (a pinch dragged along cloth; see docs/robots.md, grasping)
             held = eq is not None and hand.anchor_name in eq.forces_N
-            margin = 0.0 if held and eq.converged else (eq.balance_error_N if held else 0.0)
+            loose = held and not eq.converged and hand.cfg.slip == "slide"
+            held = held and (eq.converged or loose)
+            margin = eq.balance_error_N if loose else 0.0
             if held and hand.check_slip(eq.forces_N[hand.anchor_name], margin):
                 self.event("slip", member=prefix, bound_n=hand.bound_n, converged=eq.converged)
         ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
