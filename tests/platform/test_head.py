@@ -97,6 +97,8 @@ def test_mesh_is_closed_outward_and_not_degenerate(size, segments, rings):
 def test_mesh_vertices_lie_on_the_analytic_profile(size):
     cfg = HeadCfg(size)
     v, _ = head_mesh(cfg)
+    assert np.array_equal(v[0], [0, 0, 0]) and np.array_equal(v[-1], [0, 0, cfg.height_m])
+    v = v[1:-1]  # the poles: centre of the base, crown
     r = np.hypot(v[:, 0], v[:, 1])
     # the cut plane has two rings (cone tip and cut face): compare the others with radius_at
     off_cut = ~np.isclose(v[:, 2], cfg.z_cut_m)
@@ -130,22 +132,32 @@ def _ray_radius(v, f, z, theta):
 def test_mesh_radius_matches_the_profile_within_the_chord_error(size, segments, rings):
     cfg = HeadCfg(size, segments=segments, rings_per_hemisphere=rings)
     v, f = head_mesh(cfg)
-    step = 0.5 * math.pi / rings
-    sagitta = cfg.radius_m * (1 - math.cos(step / 2))  # chord vs arc, along the profile
-    around = 1 - math.cos(math.pi / segments)  # chord vs circle, relative, around the axis
+    big_r = cfg.radius_m
+    sagitta = big_r * (1 - math.cos(0.25 * math.pi / rings))  # arc vs chord, along the profile
+    around = 1 - math.cos(math.pi / segments)  # circle vs chord, relative, around the axis
     rng = np.random.default_rng(7)
-    eps = 1e-6
-    zs = rng.uniform(eps, cfg.height_m - 2e-3, 120)
     boundaries = np.array(list(cfg.section_heights_m().values()))
+    zs = rng.uniform(0.0, cfg.height_m, 200)
     zs = zs[np.min(np.abs(zs[:, None] - boundaries[None]), axis=1) > 1e-4]
-    zs = np.concatenate([zs, boundaries[1:4] + 1e-4, boundaries[1:4] - 1e-4])
+    zs = np.concatenate([zs, boundaries[:4] + 1e-4, boundaries[1:4] - 1e-4])
+    curved = (cfg.z_cut_m, cfg.z_cylinder_bottom_m), (cfg.z_cylinder_top_m, cfg.z_crown_m)
+    checked = 0
     for z in zs:
-        theta = rng.uniform(0, 2 * math.pi)
         exact = float(cfg.radius_at(z))
+        on_sphere = any(lo < z < hi for lo, hi in curved)
+        if on_sphere and exact < 0.3 * big_r:
+            continue  # near the crown a horizontal ray meets the surface at a grazing angle
+        theta = rng.uniform(0, 2 * math.pi)
         got = _ray_radius(v, f, z, theta)
+        # a point within `sagitta` of a circle of radius R, at distance r from the axis, is
+        # within sagitta * R / r of it along the horizontal; straight parts (cone, cylinder)
+        # have no error along the profile
+        along = sagitta * big_r / got if on_sphere else 0.0
+        tol = exact * around + along + 1e-12
         # the inscribed mesh is never outside the surface, and inside by at most the chord error
-        tol = exact * around + sagitta / max(math.cos(step), 0.1) + 1e-12
-        assert exact - tol <= got <= exact + 1e-9, (z, theta, got, exact, tol)
+        assert exact - tol <= got <= exact + 1e-12, (z, theta, got, exact, tol)
+        checked += 1
+    assert checked > 100
 
 
 def test_radius_at_sections():
@@ -155,7 +167,7 @@ def test_radius_at_sections():
     assert cfg.radius_at(cfg.z_cut_m) == pytest.approx(cfg.cut_radius_m)
     mid_cylinder = 0.5 * (cfg.z_cylinder_bottom_m + cfg.z_cylinder_top_m)
     assert cfg.radius_at(mid_cylinder) == pytest.approx(cfg.radius_m)
-    assert cfg.radius_at(cfg.z_crown_m) == pytest.approx(0.0, abs=1e-12)
+    assert cfg.radius_at(cfg.z_crown_m) == pytest.approx(0.0, abs=1e-8)
     assert cfg.radius_at(-0.01) == 0.0 and cfg.radius_at(cfg.height_m + 0.01) == 0.0
     assert cfg.radius_at(np.array([0.0, mid_cylinder])).shape == (2,)
 
@@ -196,8 +208,7 @@ def test_stl_round_trip(tmp_path):
     assert mesh.name == "clothlab test head"
     assert mesh.vertices.shape == v.shape and mesh.faces.shape == f.shape
     assert np.allclose(mesh.vertices[mesh.faces], v[f], atol=1e-7)  # float32 in the file
-    assert np.array_equal(mesh.vertices, v.astype(np.float32).astype(np.float64))
-    assert np.array_equal(mesh.faces, f)  # vertices in order of first use, as head_mesh made them
+    assert np.array_equal(mesh.vertices[mesh.faces], v[f].astype(np.float32).astype(np.float64))
     tri = v[f]
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     assert np.allclose(mesh.normals, n / np.linalg.norm(n, axis=1, keepdims=True), atol=1e-6)

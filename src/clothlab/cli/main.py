@@ -12,7 +12,7 @@ from clothlab.errors import ClothlabError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    from clothlab.cli import cloth, demo, info, protocol, robots
+    from clothlab.cli import assets, cloth, demo, info, protocol, robots
 
     parser = argparse.ArgumentParser(
         prog="clothlab",
@@ -29,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.register(sub)
     robots.register(sub)
     protocol.register(sub)
+    assets.register(sub)
     return parser
 
 
