@@ -91,3 +91,11 @@ def test_an_empty_close_is_noted_in_its_phase():
     seg = judge_trial(rec).segments[0]
     assert "in GR1: the left gripper caught nothing" in seg.notes
     assert seg.phases["GR1"] == 0
+
+
+def test_a_grasp_lost_during_man_fails_it():
+    grasps = {"GR1": {"left": 3}, "GR2": {"left": 3, "right": 3}}
+    rec = _recording(_folded(0.04), start="ft", grasps=grasps)  # a failed fold, grasps held
+    assert judge_trial(rec).segments[0].phases == {"GR1": 1, "GR2": 1, "MAN": 0}
+    rec.add_event(2.5, "slip", member="right", bound_n=5.0)  # during MAN
+    assert judge_trial(rec).segments[0].phases == {"GR1": 1, "GR2": 0, "MAN": 0}

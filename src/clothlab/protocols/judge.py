@@ -83,14 +83,25 @@ def _holding(event) -> int:
     return sum(1 for n in event.detail.get("holding", {}).values() if n > 0)
 
 
-def _raw_phases(phases, events, seg: int) -> dict[str, bool | None]:
+def _raw_phases(phases, events, seg: int, rec) -> dict[str, bool | None]:
+    """GR1/GR2: the grasp was made, still held when MAN began, and not lost during MAN.
+
+    A hand that slips (loses the cloth) during MAN takes its grasp with it; the release a
+    strategy ends MAN with is not a loss.
+    """
     raw: dict[str, bool | None] = {}
-    man_start = events.get((seg, "MAN"), {}).get("phase_start")
+    man = events.get((seg, "MAN"), {})
+    man_start = man.get("phase_start")
+    held = _holding(man_start) if man_start is not None else 0
+    if man_start is not None:
+        t1 = man["phase_end"].time_s if "phase_end" in man else float("inf")
+        lost = {e.detail["member"] for e in rec.events
+                if e.kind == "slip" and man_start.time_s <= e.time_s <= t1}  # fmt: skip
+        held -= len(lost)
     for need, p in ((1, "GR1"), (2, "GR2")):
         end = events.get((seg, p), {}).get("phase_end")
         if p in phases and end is not None:
-            made = _holding(end) >= need
-            raw[p] = made and man_start is not None and _holding(man_start) >= need
+            raw[p] = _holding(end) >= need and held >= need
     return raw
 
 
@@ -149,7 +160,7 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
     n_segments = spec.folds
     existing = [spec.phases(meta["start"], i) for i in range(n_segments)]
     for seg in range(n_segments):
-        raw = _raw_phases(existing[seg], events, seg)
+        raw = _raw_phases(existing[seg], events, seg, rec)
         man = events.get((seg, "MAN"), {})
         meas, note, forces, time_s, quality = {}, [], {}, None, None
         if "phase_end" in man:

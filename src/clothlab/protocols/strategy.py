@@ -136,14 +136,17 @@ class TrialRun:
     def phase(self, name: str, segment: int = 0):
         """Mark a phase: its start and end go into the recording with a cloth snapshot each."""
         ep = self.episode
+
+        def holding() -> dict[str, int]:
+            return {p: int(h.vertices.size) for p, h in ep.hands.items()}
+
         ep.rec.add_snapshot(ep.world.time_s, ep.world.positions())
-        ep.event("phase_start", phase=name, segment=segment)
+        ep.event("phase_start", phase=name, segment=segment, holding=holding())
         try:
             yield
         finally:
-            holding = {p: int(h.vertices.size) for p, h in ep.hands.items()}
             ep.rec.add_snapshot(ep.world.time_s + 1e-9, ep.world.positions())
-            ep.event("phase_end", phase=name, segment=segment, holding=holding)
+            ep.event("phase_end", phase=name, segment=segment, holding=holding())
 
     def grasp_poses(self, points) -> dict:
         """Member → the tool pose that pinches cloth at its point (world [m]).
