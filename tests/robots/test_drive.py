@@ -90,3 +90,17 @@ def test_a_base_turns_in_place_under_a_hand_that_stays():
         motion.qpos = saved
     with pytest.raises(ConfigError, match="must be driven"):
         motion.plan_drive({"left": (0.0, 0.0, 0.0)}, hold=["right"])
+
+
+def test_base_goals_from_world_poses_round_trip(spread_motion):
+    model, motion = spread_motion
+    for prefix in model.members:  # both mounts face +y from (∓1.40, -1.10)
+        goal = motion.base_goal(prefix, (0.3, -0.4), 0.25)
+        saved = motion.qpos.copy()
+        motion.qpos[list(model.member(prefix).base_qpos)] = goal
+        np.testing.assert_allclose(motion.base_world_pose(prefix), (0.3, -0.4, 0.25), atol=1e-12)
+        motion.qpos = saved
+    home = TeamMotion(model, IKSolver(model))
+    x, y, heading = home.base_world_pose("right")
+    assert (x, y) == pytest.approx(model.member("right").cfg.base_xyz_m[:2])
+    assert heading == pytest.approx(np.pi / 2)

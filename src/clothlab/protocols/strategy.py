@@ -96,9 +96,12 @@ class Strategy(ABC):
     """Where a pre-grasped start holds the cloth
     (:class:`~clothlab.protocols.setup.TrialSetupCfg`); ``None``: above the table's centre."""
 
+    start_setups: ClassVar[dict] = {}
+    """Start configuration → its own setup, where it differs from :attr:`setup`."""
+
     def trial_setup(self, start: str):
-        """The setup of a trial from ``start`` (default :attr:`setup`; override per start)."""
-        return self.setup
+        """The setup of a trial from ``start``: :attr:`start_setups`, else :attr:`setup`."""
+        return self.start_setups.get(start, self.setup)
 
     @abstractmethod
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:

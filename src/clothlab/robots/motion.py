@@ -50,6 +50,24 @@ class TeamMotion:
             raise ConfigError(f"{prefix!r} has a fixed base")
         return self.qpos[list(member.base_qpos)].copy()
 
+    def base_world_pose(self, prefix: str) -> tuple[float, float, float]:
+        """A mobile member's base in the world: x [m], y [m], heading [rad]."""
+        x, y, yaw = self.base_pose(prefix)
+        cfg = self.team.member(prefix).cfg
+        c, s = np.cos(cfg.base_yaw_rad), np.sin(cfg.base_yaw_rad)
+        mx, my = cfg.base_xyz_m[:2]
+        return (float(mx + c * x - s * y), float(my + s * x + c * y), float(cfg.base_yaw_rad + yaw))
+
+    def base_goal(self, prefix: str, xy_m, heading_rad: float) -> tuple[float, float, float]:
+        """A goal for :meth:`plan_drive`: world ``xy_m`` and heading, relative to the mount.
+
+        The inverse of :meth:`base_world_pose`.
+        """
+        cfg = self.team.member(prefix).cfg
+        c, s = np.cos(cfg.base_yaw_rad), np.sin(cfg.base_yaw_rad)
+        dx, dy = xy_m[0] - cfg.base_xyz_m[0], xy_m[1] - cfg.base_xyz_m[1]
+        return (float(c * dx + s * dy), float(-s * dx + c * dy), heading_rad - cfg.base_yaw_rad)
+
     def arm_q(self, prefix: str) -> np.ndarray:
         """Current joint positions of a member's arm (``spec.arm_joints`` order)."""
         return self.ik.arm_q(self.qpos, prefix)

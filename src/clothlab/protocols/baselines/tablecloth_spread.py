@@ -74,9 +74,11 @@ class StrategyTableclothSpread(Strategy):
     settle_s = 2.5
     """Time the released cloth is given to come to rest before MAN ends [s]."""
 
-    pg1_setup = TrialSetupCfg(
-        hold_centre_xy_m=(0.0, -0.55), hold_height_max_m=0.45, pg1_offset_m=1.0
-    )
+    start_setups: ClassVar[dict] = {
+        "pg1": TrialSetupCfg(
+            hold_centre_xy_m=(0.0, -0.55), hold_height_max_m=0.45, pg1_offset_m=1.0
+        )
+    }
     """pg1: the left robot holds the corner 1.0 m left of the table's centre line."""
     trace_start_m = 0.40
     """pg1, GR2: the second hand grasps the long edge this far from the held corner [m] ..."""
@@ -90,10 +92,6 @@ class StrategyTableclothSpread(Strategy):
     limits the whole-body motion: 0.3 rad/s needed it slightly faster) [rad/s]."""
     station_reach_m = 0.50
     """pg1: the tracing robot drives with its hand this far to its left [m]."""
-
-    def trial_setup(self, start: str):
-        """pg1 holds one corner further left (see :attr:`pg1_setup`)."""
-        return self.pg1_setup if start == "pg1" else self.setup
 
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
         """The two corners of a long edge (material (u, v) fractions from the -u-v corner)."""
@@ -116,14 +114,6 @@ class StrategyTableclothSpread(Strategy):
 
     # -- motions -------------------------------------------------------------------------------
 
-    def _mount_goal(self, trial: TrialRun, member: str, xy, heading: float):
-        """A base goal relative to the member's mount from a world position and heading."""
-        cfg = trial.episode.motion.team.member(member).cfg
-        yaw, (mx, my, _) = cfg.base_yaw_rad, cfg.base_xyz_m
-        c, s = np.cos(yaw), np.sin(yaw)
-        dx, dy = xy[0] - mx, xy[1] - my
-        return (c * dx + s * dy, -s * dx + c * dy, heading - yaw)
-
     def _trace_edge(self, trial: TrialRun, length: float, width: float) -> bool:
         """pg1, GR2: grasp the long edge next to the held corner and trace it to the corner.
 
@@ -141,13 +131,13 @@ class StrategyTableclothSpread(Strategy):
             p = corner + self.trace_start_m * np.array([np.sin(theta), 0.0, -np.cos(theta)])
             y_base = float(p[1]) - self.station_reach_m
             try:
-                ep.drive({"right": self._mount_goal(trial, "right", (p[0] + 0.1, y_base), 0.0)})
+                ep.drive({"right": ep.motion.base_goal("right", (p[0] + 0.1, y_base), 0.0)})
                 ep.move(trial.grasp_poses({"right": p}))
                 ep.hands["right"].set_grip(self.trace_grip_n, slip="slide")
                 if not ep.close("right"):
                     return False
                 end = (float(corner[0]) + length + 0.1, y_base)
-                goal = {"right": self._mount_goal(trial, "right", end, 0.0)}
+                goal = {"right": ep.motion.base_goal("right", end, 0.0)}
                 ep.drive(goal, v_max_m_s=self.trace_speed_m_s, a_max_m_s2=self.drive_accel_m_s2)
                 hand = ep.hands["right"]
                 hand.set_grip(hand.spec.gripper.grip_force_n, slip="release")
@@ -175,12 +165,8 @@ class StrategyTableclothSpread(Strategy):
         ep = trial.episode
         goals = {}
         for m, p in trial.observe().tool_positions_m.items():
-            yaw = ep.motion.team.member(m).cfg.base_yaw_rad  # the mount's heading
-            d_world = np.array([0.0, y_stop - float(p[1])])
-            c, s = np.cos(yaw), np.sin(yaw)
-            d_mount = np.array([c * d_world[0] + s * d_world[1], -s * d_world[0] + c * d_world[1]])
-            pose = ep.motion.base_pose(m)
-            goals[m] = (pose[0] + d_mount[0], pose[1] + d_mount[1], pose[2])
+            x, y, heading = ep.motion.base_world_pose(m)
+            goals[m] = ep.motion.base_goal(m, (x, y + y_stop - float(p[1])), heading)
         ep.drive(goals, v_max_m_s=self.drive_speed_m_s, a_max_m_s2=self.drive_accel_m_s2)
 
     def _lay(self, trial: TrialRun, y: float, z: float) -> None:

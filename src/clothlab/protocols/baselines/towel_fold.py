@@ -58,7 +58,7 @@ class StrategyTowelFold(Strategy):
     edge_inset_m = 0.01
     """A corner is put down this far inside the far edge seen by the camera [m]."""
 
-    pg1_setup = TrialSetupCfg(pg1_offset_m=0.10, hold_height_max_m=0.45)
+    start_setups: ClassVar[dict] = {"pg1": TrialSetupCfg(pg1_offset_m=0.10, hold_height_max_m=0.45)}
     """pg1 (and cr, after GR1): the held corner 0.10 m left of the table centre and 0.45 m above
     it, where both arms reach and the other corner of its long edge hangs within the right
     arm's reach."""
@@ -68,10 +68,6 @@ class StrategyTowelFold(Strategy):
     """pg1/cr: the towel hanging from one hand is left this long to stop swinging [s]."""
     gr2_inset_m = 0.05
     """pg1/cr: GR2 aims this far from the corner towards the holding hand, inside the cloth [m]."""
-
-    def trial_setup(self, start: str):
-        """pg1 holds its corner where both arms reach (:attr:`pg1_setup`)."""
-        return self.pg1_setup if start == "pg1" else self.setup
 
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
         """First and second grasp on the front long edge's corners (material (u, v) from -u-v).
@@ -197,7 +193,7 @@ class StrategyTowelFold(Strategy):
                 if not ep.close("left"):
                     return False
                 ep.move(trial.grasp_poses({"left": p + 0.10 * _UP}))
-                cfg = self.pg1_setup
+                cfg = self.trial_setup("pg1")
                 hold = np.array([-cfg.pg1_offset_m, 0.0, table.height_m + cfg.hold_height_max_m])
                 ep.move(trial.grasp_poses({"left": hold}))
             except ClothlabError as error:
@@ -242,7 +238,7 @@ class StrategyTowelFold(Strategy):
 
     def _spread_edge(self, trial: TrialRun, length: float, width: float, table) -> None:
         """Hold the long edge horizontally above the table centre (the pg2 hold)."""
-        z = table.height_m + min(width + 0.08, self.pg1_setup.hold_height_max_m)
+        z = table.height_m + min(width + 0.08, self.trial_setup("pg1").hold_height_max_m)
         half = 0.5 * length - self.corner_inset_m
         trial.episode.move(trial.grasp_poses({"left": np.array([-half, 0.0, z]),
                                                "right": np.array([half, 0.0, z])}))  # fmt: skip
