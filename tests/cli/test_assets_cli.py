@@ -68,6 +68,9 @@ def test_heads_one_size_and_another_neck_length(tmp_path):
     assert info["neck_length_m"] == 0.509
     assert list(info["heads"]) == ["bh"]
     assert info["heads"]["bh"]["diameter_m"] == pytest.approx(1.11 * 0.509 / np.pi, abs=1e-11)
+    short = tmp_path / "short"  # the spelling of the option, --Ln
+    assert _run("heads", "--Ln", "0.509", "--sizes", "bh", "--out", str(short)) == 0
+    assert (short / "head_bh.stl").read_bytes() == (out / "head_bh.stl").read_bytes()
 
 
 def test_heads_refuses_to_overwrite_unless_asked(tmp_path):

@@ -8,8 +8,8 @@ from clothlab.cli.main import main
 def test_protocol_list_names_tasks_and_strategies(capsys):
     assert main(["protocol", "list", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert set(out["tasks"]) == {"tablecloth", "towel"}
-    assert {"towel-fold", "idle"} <= set(out["strategies"])
+    assert set(out["tasks"]) == {"tablecloth", "towel", "dressing"}
+    assert {"towel-fold", "dressing", "idle"} <= set(out["strategies"])
     assert main(["protocol", "list"]) == 0
     assert "towel-fold" in capsys.readouterr().out
 
@@ -27,4 +27,23 @@ def test_protocol_run_writes_the_score_sheets(tmp_path, capsys):
 def test_protocol_run_refuses_a_start_the_task_lacks(tmp_path, capsys):
     assert main(["protocol", "run", "towel", "--start", "fd", "--out", str(tmp_path)]) == 2
     assert "pg2, pg1, ft, cr" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_protocol_run_dressing_refuses_bad_heads_and_shirts(tmp_path, capsys):
+    base = ["protocol", "run", "dressing", "--start", "pg2", "--quiet", "--out", str(tmp_path)]
+    assert main(base) == 2  # no head size
+    assert "sh, bh" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--A", "0.30", "--B", "0.5", "--C", "0.03",
+                 "--D", "0.1"]) == 2  # fmt: skip
+    assert "A" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--A", "0.19"]) == 2  # incomplete measures
+    assert "--A --B --C --D" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--tshirt", "poncho"]) == 2
+    assert "hm-s" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--start", "fd"]) == 2  # the baseline does not attempt fd
+    assert "attempts pg2, pg1" in capsys.readouterr().err
+    towel = ["protocol", "run", "towel", "--start", "pg2", "--head", "sh", "--out", str(tmp_path)]
+    assert main(towel) == 2
+    assert "dressing task" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())  # nothing written

@@ -11,13 +11,19 @@ from clothlab.protocols.tasks import PROTOCOLS, get_protocol
 
 @pytest.mark.parametrize("name", sorted(PROTOCOLS))
 def test_every_task_is_complete(name):
-    from clothlab.cloth.objects import get_object
+    from clothlab.cloth.catalog import CUSTOM, resolve_cloth
     from clothlab.protocols.strategies import strategies
 
     spec = get_protocol(name)
-    assert len(spec.assumptions) == 6 and len({a.key for a in spec.assumptions}) == 6
+    keys = [a.key for a in spec.assumptions]
+    assert len(keys) == len(set(keys)) >= 6
+    for start in spec.starts:  # the sheet counts six per start (Task 3: seven for ft and fd)
+        assert len(spec.assumptions_for(start)) == (
+            7 if name == "dressing" and start in ("ft", "fd") else 6
+        )
     for obj in spec.objects:
-        get_object(obj)
+        if obj != CUSTOM:
+            resolve_cloth(obj)
     for start in spec.starts:
         assert spec.phases(start)[-1] == "MAN"
     from importlib import resources
@@ -34,8 +40,18 @@ def test_phases_follow_the_start_configuration():
     assert towel.phases("pg2", segment=1) == ("GR1", "GR2", "MAN")  # a new fold grasps again
     with pytest.raises(ConfigError, match="pg2, pg1, ft, cr"):
         towel.phases("fd")
-    with pytest.raises(UnknownNameError, match="tablecloth, towel"):
+    with pytest.raises(UnknownNameError, match="dressing, tablecloth, towel"):
         get_protocol("sofa")
+
+
+def test_dressing_has_head_variants():
+    spec = get_protocol("dressing")
+    assert spec.sheet_code("hm-s", "sh") == "[sh]" and spec.sheet_code("hm-s", "bh") == "[bh]"
+    with pytest.raises(ConfigError, match="sh, bh"):
+        spec.check_variant(None)
+    with pytest.raises(ConfigError, match="no variants"):
+        get_protocol("towel").check_variant("sh")
+    assert spec.phases("cr") == ("GR1", "GR2", "MAN") and spec.phases("pg1") == ("GR2", "MAN")
 
 
 def test_a_failed_phase_fails_every_later_one_across_segments():

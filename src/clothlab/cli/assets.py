@@ -35,6 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     h.add_argument(
         "--neck-length",
+        "--Ln",
+        dest="neck_length",
         type=float,
         default=0.396,
         metavar="METRES",

@@ -21,9 +21,28 @@ def register(sub: argparse._SubParsersAction) -> None:
         "pictures and videos under DIR/trials/ and the score sheet as DIR/score_sheet.{json,csv,"
         "md,html,xlsx}. Interrupted runs resume: finished trials are kept and skipped.",
     )
-    run.add_argument("task", help="tablecloth or towel (see 'clothlab protocol list')")
+    run.add_argument("task", help="tablecloth, towel or dressing (see 'clothlab protocol list')")
     run.add_argument("--start", required=True, help="start configuration (pg2, pg1, ft, cr, fd)")
     run.add_argument("--object", help="cloth object (default: the task's first)")
+    dress = run.add_argument_group(
+        "dressing (Task 3)",
+        "The head is made for the T-shirt: d_h = alpha_h L_n / pi with L_n the simulated "
+        "shirt's own neck-ring length.",
+    )
+    dress.add_argument("--head", choices=("sh", "bh"), help="head size: small or big (required)")
+    dress.add_argument("--tshirt", help="T-shirt preset: zara-l, hm-s, hm-female-s (default: hm-s)")
+    for letter, what in (("A", "neck width"), ("B", "length, 0.50"), ("C", "back neck drop"),
+                         ("D", "front neck drop")):  # fmt: skip
+        dress.add_argument(
+            f"--{letter}", type=float, metavar="M", help=f"custom T-shirt: {what} [m]"
+        )
+    dress.add_argument(
+        "--Ln",
+        type=float,
+        metavar="M",
+        help="custom T-shirt: its measured neck-ring length [m]; the heads are made from it "
+        "(default: the simulated shirt's own ring length)",
+    )
     run.add_argument("--strategy", help="strategy (default: the task's baseline)")
     run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
@@ -82,10 +101,12 @@ def run_run(args: argparse.Namespace) -> int:
     from clothlab.protocols.tasks import get_protocol
 
     spec = get_protocol(args.task)
+    obj, measures = _object(args, spec)
     cfg = RunCfg(
-        task=args.task, start=args.start, object_name=args.object or spec.objects[0],
+        task=args.task, start=args.start, object_name=obj,
         strategy=args.strategy or default_strategy(args.task), trials=args.trials,
-        preset=args.preset, seed=args.seed, workers=args.workers,
+        preset=args.preset, seed=args.seed, workers=args.workers, head=args.head,
+        tshirt_measures=measures,
     )  # fmt: skip
     bar = None
     if not args.quiet:
@@ -105,6 +126,24 @@ def run_run(args: argparse.Namespace) -> int:
             bar.close()
     _print_summary(sheet, Path(args.out))
     return 0
+
+
+def _object(args: argparse.Namespace, spec) -> tuple[str, tuple[float, ...] | None]:
+    """The cloth object and, for a custom T-shirt, its measures A–D."""
+    from clothlab.errors import ConfigError
+
+    letters = [getattr(args, k) for k in "ABCD"]
+    if spec.name != "dressing":
+        if args.head or args.tshirt or any(v is not None for v in letters) or args.Ln:
+            raise ConfigError("--head, --tshirt, --A…--D and --Ln are for the dressing task")
+        return args.object or spec.objects[0], None
+    if args.Ln is not None and any(v is None for v in letters):
+        raise ConfigError("--Ln goes with a custom T-shirt (--A --B --C --D)")
+    if any(v is not None for v in letters):
+        if None in letters or args.tshirt or args.object:
+            raise ConfigError("a custom T-shirt needs all of --A --B --C --D, and no --tshirt")
+        return "custom", (*letters, args.Ln) if args.Ln is not None else tuple(letters)
+    return args.tshirt or args.object or "hm-s", None
 
 
 def run_report(args: argparse.Namespace) -> int:

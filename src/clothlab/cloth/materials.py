@@ -82,6 +82,21 @@ MATERIALS: dict[str, ClothMaterialCfg] = {
             self_friction=0.4,
             thickness_m=0.003,
         ),
+        # The T-shirts of Task 3: a knitted single jersey is light (~160 g/m²), stretchy and limp,
+        # so its membrane is ~3x softer than the woven cottons and it bends ~5x more easily. The
+        # neck ring must stretch ~11 % to pass over the big head (its circumference is 1.11 L_n).
+        ClothMaterialCfg(
+            name="cotton-jersey",
+            areal_density_kg_m2=0.16,
+            stretch_stiffness_n_m=1.5e3,
+            area_stiffness_n_m=1.5e3,
+            membrane_damping_s=1.0e-3,
+            bending_stiffness_n_m=2.0e-4,
+            bending_damping_s=1.0e-3,
+            friction=0.4,
+            self_friction=0.4,
+            thickness_m=0.003,
+        ),
     )
 }
 

@@ -45,8 +45,24 @@ class ClothMesh:
 
     @property
     def corners(self) -> dict[str, int]:
-        """Corner name → vertex index."""
+        """Corner name → vertex index (empty for meshes without corners)."""
+        if not self.corner_indices:
+            return {}
         return dict(zip(CORNER_NAMES, self.corner_indices, strict=True))
+
+    @property
+    def named(self) -> dict[str, int]:
+        """Every named vertex: the corners, and a garment's named points."""
+        return {**self.corners, **getattr(self, "points", {})}
+
+    def vertex(self, name: str) -> int:
+        """The index of a named vertex (a corner ``-u-v``…, or a garment point ``neck_left``…)."""
+        named = self.named
+        if name not in named:
+            raise ConfigError(
+                f"the mesh has no point {name!r}; it has {', '.join(named) or 'none'}"
+            )
+        return named[name]
 
     def edges(self) -> np.ndarray:
         """``(E, 2)`` unique undirected edges, smaller index first."""

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.cloth.mesh import ClothMesh, rectangle_mesh
+from clothlab.cloth.objects import ClothObjectCfg
 from clothlab.cloth.start import (
     StartCfg,
     flat_on_table,
@@ -156,15 +157,49 @@ class _Runner:
 
 
 def cloth_mesh(scene: SceneCfg) -> ClothMesh:
-    """The mesh of the scene's rectangular cloth at the scene's resolution."""
+    """The mesh of the scene's cloth (a rectangle, or a T-shirt) at the scene's resolution."""
     o = scene.cloth
+    if not isinstance(o, ClothObjectCfg):  # a garment
+        from clothlab.cloth.tshirt import tshirt_mesh_for
+
+        return tshirt_mesh_for(o, scene.resolution)
     return rectangle_mesh(o.length_m, o.width_m, scene.resolution.cells_along_length(o.length_m))
+
+
+def _garment_layout(start, mesh, scene, rng, cfg: StartCfg):
+    from clothlab.cloth.garment_start import garment_flat, garment_folded, garment_hanging
+
+    table, lay = scene.table, scene.resolved_material.thickness_m
+    if start == "ft":
+        return garment_flat(mesh, table, rng, cfg, lay), ()
+    if start == "fd":
+        return garment_folded(mesh, table, rng, cfg, lay), ()
+    if start == "cr":  # the protocol's grasp point, lifted over the lying layout's place
+        from clothlab.cloth.garment_start import LAYOUT_CENTRE_XY_M
+
+        grasp = (mesh.vertex("cr_grasp"),)
+        rest = mesh.rest_uv
+        reach = float(np.linalg.norm(rest - rest[grasp[0]], axis=1).max())
+        xy = np.asarray(LAYOUT_CENTRE_XY_M) + rng.uniform(
+            -cfg.placement_jitter_m, cfg.placement_jitter_m, size=2
+        )
+        z = table.height_m + cfg.drop_clearance_m + cfg.drop_margin_m + reach
+        yaw = rng.uniform(0.0, 2.0 * np.pi)
+        across = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        away = np.array([-across[1], across[0], 0.0])
+        return garment_hanging(mesh, grasp, np.array([*xy, z]), across, away, 0.0, lay, lay), grasp
+    held = held_vertices(start, mesh)
+    top = hold_targets(start, mesh, table, cfg).mean(axis=0)
+    x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, -1.0, 0.0])
+    return garment_hanging(mesh, held, top, x, y, 0.0, lay, lay), held
 
 
 def _layout(
     start: str, mesh: ClothMesh, scene: SceneCfg, rng: np.random.Generator, cfg: StartCfg
 ) -> tuple[np.ndarray, tuple[int, ...]]:
     """Initial positions of a start configuration and the vertices held at first."""
+    if hasattr(mesh, "points"):
+        return _garment_layout(start, mesh, scene, rng, cfg)
     table, lay = scene.table, scene.resolved_material.thickness_m
     if start == "ft":
         return flat_on_table(mesh, table, rng, cfg), ()

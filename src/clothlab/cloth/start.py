@@ -128,7 +128,14 @@ def folded_on_table(
 
 
 def held_vertices(code: str, mesh: ClothMesh) -> tuple[int, ...]:
-    """The vertices a pre-grasped configuration holds (corners of the ``-u`` short edge)."""
+    """The vertices a pre-grasped configuration holds (corners of the ``-u`` short edge).
+
+    A garment is held at its collar (:data:`clothlab.cloth.garment_start.PREGRASP_POINTS`).
+    """
+    if hasattr(mesh, "points"):
+        from clothlab.cloth.garment_start import PREGRASP_POINTS
+
+        return tuple(mesh.vertex(n) for n in PREGRASP_POINTS.get(code, ()))
     corners = mesh.corners
     if code == "pg1":
         return (corners["-u-v"],)

@@ -220,6 +220,7 @@ class EquilibriumSolver:
         velocities: np.ndarray | None = None,
         support: bool = True,
         warm_start: bool = False,
+        contacts: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
     ) -> Equilibrium:
         """Converge the free vertices and return the reactions of the held groups.
 
@@ -236,6 +237,10 @@ class EquilibriumSolver:
             warm_start: Start from the previous equilibrium, moved with the simulation since,
                 and reuse its factorised stiffness while that converges (a sensor sampling a
                 slowly moving cloth at 1 kHz needs one force evaluation per sample then).
+            contacts: Group name → (vertex indices, ``(k, 3)`` outward unit normals) of cloth
+                resting on a fixed rigid body (the dressing head). They stick (static friction
+                without a cone: the reading is the load a sticking contact carries) and are
+                unilateral: a vertex the body would have to pull lets go, and the solve repeats.
         """
         x_sim = self.world.positions() if positions is None else np.array(positions, dtype=float)
         groups = {k: np.asarray(v, dtype=np.int64).ravel() for k, v in held.items()}
@@ -252,6 +257,14 @@ class EquilibriumSolver:
         if velocities is not None:
             drag = self.world.cfg.solver.air_damping_per_s
             external -= drag * self.world.masses[:, None] * np.asarray(velocities, dtype=float)
+        contact_n = {}
+        for name, (idx, normals) in (contacts or {}).items():
+            idx = np.asarray(idx, dtype=np.int64).ravel()
+            free = ~fixed[idx, 0]
+            if free.any():
+                groups[name] = idx[free]
+                contact_n[name] = np.asarray(normals, dtype=float).reshape(-1, 3)[free]
+                fixed[idx[free]] = True
         friction = np.zeros((self._n, 3))
         reuse = (
             warm_start
@@ -260,9 +273,13 @@ class EquilibriumSolver:
             and np.array_equal(self._last[0], fixed)
         )
         x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if reuse else x_sim
-        for _ in range(self.cfg.friction_passes if len(sup) else 1):
+        passes = self.cfg.friction_passes if len(sup) or contact_n else 1
+        for _ in range(passes):
             x, r, it, balance = self._converge(x, fixed, external + friction, reuse)
-            if not len(sup) or not self._slide(sup, r, fixed, friction):
+            if contact_n and balance > 10.0 * self.cfg.balance_tolerance * self._weight_N:
+                break  # contact states are refined from a nearly converged pass only
+            slid = bool(len(sup)) and self._slide(sup, r, fixed, friction)
+            if not self._let_go(groups, contact_n, r, fixed) and not slid:
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
         converged = balance <= self.cfg.balance_tolerance * self._weight_N
@@ -300,6 +317,21 @@ class EquilibriumSolver:
                 damping *= self.cfg.reject_damping
                 radius *= self.cfg.reject_shrink
         return x, r, it, balance
+
+    @staticmethod
+    def _let_go(groups, normals, r, fixed) -> bool:
+        """Free the contact vertices a rigid body would pull; True if any (then re-solve)."""
+        changed = False
+        for name, n in list(normals.items()):
+            idx = groups[name]
+            pull = np.einsum("ij,ij->i", -r[idx], n) < 0.0
+            if pull.any():
+                fixed[idx[pull]] = False
+                groups[name], normals[name] = idx[~pull], n[~pull]
+                changed = True
+                if not groups[name].size:
+                    del groups[name], normals[name]
+        return changed
 
     def _slide(self, sup, r, fixed, friction) -> bool:
         """Update the supports' contact states; True if any changed (then re-solve).

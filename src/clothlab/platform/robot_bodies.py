@@ -58,7 +58,9 @@ def add_team(builder, team: TeamCfg, wp) -> list[tuple[int, int, int, int]]:
             collapse_fixed_joints=False,
         )
         _relabel(builder, m, b0, j0)
-        if not spec.gripper.finger_joints:
+        if not team.robots_touch_cloth:
+            _ignore_cloth(builder, set(range(b0, builder.body_count)))
+        elif not spec.gripper.finger_joints:
             _hand_ignores_cloth(builder, m, spec.ft_frame, b0, j0)
         ranges.append((b0, builder.body_count, j0, builder.joint_count))
     return ranges
@@ -71,8 +73,6 @@ def _hand_ignores_cloth(builder, member: MemberCfg, ft_link: str, b0: int, j0: i
     away before the pinch model could close on it; a parallel gripper's open fingers straddle
     the cloth instead. The bodies from the F/T link outwards stop colliding with particles.
     """
-    import newton
-
     labels = builder.body_label
     root = labels.index(f"{member.prefix}/{ft_link}", b0)
     hand, grew = {root}, True
@@ -82,9 +82,16 @@ def _hand_ignores_cloth(builder, member: MemberCfg, ft_link: str, b0: int, j0: i
             if builder.joint_parent[j] in hand and builder.joint_child[j] not in hand:
                 hand.add(builder.joint_child[j])
                 grew = True
+    _ignore_cloth(builder, hand)
+
+
+def _ignore_cloth(builder, bodies: set[int]) -> None:
+    """Stop the shapes of ``bodies`` colliding with particles (the cloth)."""
+    import newton
+
     off = ~int(newton.ShapeFlags.COLLIDE_PARTICLES)
     for i, body in enumerate(builder.shape_body):
-        if body in hand:
+        if body in bodies:
             builder.shape_flags[i] = int(builder.shape_flags[i]) & off
 
 

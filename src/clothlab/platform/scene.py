@@ -9,6 +9,7 @@ from clothlab.cloth.objects import ClothObjectCfg, get_object
 from clothlab.cloth.resolution import ResolutionCfg, get_resolution
 from clothlab.errors import ConfigError
 from clothlab.platform.clock import ClockCfg
+from clothlab.platform.head_scene import HeadPlacementCfg
 from clothlab.platform.table import TableCfg
 from clothlab.platform.watchdog import WatchdogCfg
 from clothlab.validate import require_range
@@ -70,6 +71,8 @@ class SceneCfg:
     """Friction of the floor [-]."""
     team: str | None = None
     """Robot team in the world (:data:`clothlab.robots.mjcf.TEAMS`), or ``None`` for none."""
+    head: HeadPlacementCfg | None = None
+    """The dressing head on its podium (Task 3), or ``None`` for none."""
 
     def __post_init__(self) -> None:
         if self.device.split(":")[0] not in DEVICES:

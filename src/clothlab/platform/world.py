@@ -105,6 +105,10 @@ class ClothWorld:
             cfg=top,
             label="table",
         )
+        if cfg.head is not None:
+            from clothlab.platform.head_scene import add_head
+
+            add_head(b, cfg.head, t.height_m, wp, top)
         self.team_cfg = None
         if cfg.team is not None:
             from clothlab.platform.robot_bodies import add_team
@@ -112,6 +116,7 @@ class ClothWorld:
 
             self.team_cfg = get_team(cfg.team)
             add_team(b, self.team_cfg, wp)
+        first_edge = len(b.edge_rest_angle)
         b.add_cloth_mesh(
             pos=wp.vec3(0.0, 0.0, 0.0),
             rot=wp.quat_identity(),
@@ -128,6 +133,9 @@ class ClothWorld:
             particle_radius=mat.thickness_m,
             label="cloth",
         )
+        # Bending rest angles come from the build positions; a garment is built with its panels
+        # overlapping (folded flat at the seams), but its material is smooth there: flat rest.
+        b.edge_rest_angle[first_edge:] = [0.0] * (len(b.edge_rest_angle) - first_edge)
         self._place(b, positions)
         b.color(include_bending=True)
         model = b.finalize(device=self.device)

@@ -18,6 +18,11 @@ Rules (SPEC §3, with the simulator's exact observables):
 - **Spreading (Task 1).** MAN succeeds when every table edge has cloth hanging over it (all six
   drops measurable) and the cloth covers the table top (``coverage_min``); the drops h1…h6 feed
   the paper's quality formulas.
+- **Dressing (Task 3).** MAN succeeds when, at its end, the neck ring encloses the head's axis
+  and every vertex is below the head's cut plane (:mod:`clothlab.protocols.dressed`). A robot
+  touching the head (a ``head_collision`` event) fails every phase. The head's contact force
+  (min/avg/max of its norm during MAN) is the sub-task's measurement, a dressing-safety figure
+  beyond the benchmark; the end-effector forces are the Panda's joint-torque estimate.
 - **Time.** From the segment's first robot motion to the end of its MAN phase.
 - **Forces.** Per robot, the norms of its wrist force readings (world axes) during MAN, over the
   samples whose force solve converged (``force_converged``); the fraction used is kept.
@@ -105,8 +110,14 @@ def _raw_phases(phases, events, seg: int, rec) -> dict[str, bool | None]:
     return raw
 
 
-def _forces(rec, t0: float, t1: float, members) -> tuple[dict[str, ForceStats], list[str]]:
-    """Per robot, force-norm statistics over the MAN samples whose force solve converged."""
+def _forces(rec, t0: float, t1: float, members, series: str = "ft_force_world",
+            pause: bool = False):  # fmt: skip
+    """Per robot, force-norm statistics over the MAN samples whose force solve converged.
+
+    ``series`` names the recorded force (``<series>_<member>``). With ``pause`` (Task 3, whose
+    sheet pauses the forces while re-grasping), samples while a robot holds nothing do not
+    count for that robot.
+    """
     t = rec.series["time_s"]
     inside = (t >= t0) & (t <= t1)
     ok = np.asarray(rec.series.get("force_converged", np.ones_like(t, dtype=bool)), dtype=bool)
@@ -116,11 +127,53 @@ def _forces(rec, t0: float, t1: float, members) -> tuple[dict[str, ForceStats], 
     if inside.any() and fraction < 1.0:
         notes.append(f"forces from the {fraction * 100:.0f} % of MAN samples whose solve converged")
     for m in members:
-        key = f"ft_force_world_{m}"
-        if key in rec.series and used.any():
-            norm = np.linalg.norm(rec.series[key][used], axis=1)
+        key = f"{series}_{m}"
+        mine = used & _holds(rec, m, t) if pause else used
+        if key in rec.series and mine.any():
+            norm = np.linalg.norm(rec.series[key][mine], axis=1)
             out[m] = ForceStats(float(norm.min()), float(norm.mean()), float(norm.max()), fraction)
     return out, notes
+
+
+def _holds(rec, member: str, t: np.ndarray) -> np.ndarray:
+    """Per sample, whether ``member``'s gripper held cloth (from its close/open events)."""
+    held = np.ones_like(t, dtype=bool)
+    kinds = ("close", "open", "slip")
+    mine = [e for e in rec.events if e.kind in kinds and e.detail.get("member") == member]
+    changes = [(e.time_s, e.kind == "close" and bool(e.detail.get("captured"))) for e in mine]
+    if not changes:
+        return held
+    state = np.zeros_like(t, dtype=bool)
+    first, closes = changes[0]
+    state[t < first] = not closes  # a first open or slip: it held from the start (a pre-grasp)
+    for (t0, on), (t1, _) in zip(changes, [*changes[1:], (np.inf, False)], strict=True):
+        state[(t >= t0) & (t < t1)] = on
+    return state
+
+
+def _head_force(rec, t0: float, t1: float) -> dict[str, float | None]:
+    """Min, mean and max of the head's contact force norm during MAN [N] (None if unrecorded)."""
+    t = rec.series["time_s"]
+    ok = np.asarray(rec.series.get("force_converged", np.ones_like(t, dtype=bool)), dtype=bool)
+    inside = (t >= t0) & (t <= t1) & ok
+    if "head_force_world" not in rec.series or not inside.any():
+        return {"head_force_min_N": None, "head_force_avg_N": None, "head_force_max_N": None}
+    norm = np.linalg.norm(rec.series["head_force_world"][inside], axis=1)
+    return {"head_force_min_N": float(norm.min()), "head_force_avg_N": float(norm.mean()),
+            "head_force_max_N": float(norm.max())}  # fmt: skip
+
+
+def _dressed(pos, meta) -> tuple[bool, str]:
+    """Task 3: the head through the neck ring and the shirt below the head's top part."""
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.dressed import dressing_state
+
+    h = dict(meta["head"])
+    place = HeadPlacementCfg(**{**h, "head": HeadCfg(**h["head"]), "xy_m": tuple(h["xy_m"])})
+    cut = place.planes(meta["table"]["height_m"])["cut"]
+    state = dressing_state(pos, meta["neck_ring"], place.xy_m, cut)
+    return state.dressed, state.note()
 
 
 def _corner_gaps(pos: np.ndarray, corners: dict[str, int]) -> list[float]:
@@ -166,7 +219,8 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
         if "phase_end" in man:
             t0, t1 = man["phase_start"].time_s, man["phase_end"].time_s
             pos = snapshot_at(rec, t1)
-            forces, force_notes = _forces(rec, t0, t1, members)
+            forces, force_notes = _forces(rec, t0, t1, members, spec.force_series,
+                                          pause=spec.task == 3)  # fmt: skip
             note.extend(force_notes)
             seg_t0 = _seg_t0(events, seg)
             moves = [e.time_s for e in rec.events if e.kind == "move" and e.time_s >= seg_t0]
@@ -180,12 +234,21 @@ def judge_trial(rec, cfg: JudgeCfg | None = None) -> TrialResult:
                 note.append(why)
                 quality = {"fold_error_percent": 200.0 * abs(ratio - 0.5)}
                 area_prev = area
+            elif spec.task == 3:
+                raw["MAN"], why = _dressed(pos, meta)
+                meas = _head_force(rec, t0, t1)
+                note.append(why)
             else:
                 raw["MAN"], meas, quality, why = _spread(pos, faces, meta, cfg)
                 note.append(why)
         else:
             note.append("MAN not reached")
         note.extend(_strategy_notes(rec, seg))
+        hits = [e for e in rec.events if e.kind == "head_collision"]
+        if hits:  # a robot touching the head fails every phase (protocol)
+            raw = {p: False for p in existing[seg]}
+            note.append(f"the {hits[0].detail.get('member', '?')} robot touched the head at "
+                        f"t = {hits[0].time_s:.2f} s: every phase fails")  # fmt: skip
         raws.append(raw)
         segments.append((meas, quality, time_s, forces, tuple(note)))
     resolved = resolve_phases(existing, raws)

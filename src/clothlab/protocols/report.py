@@ -55,7 +55,7 @@ def load_run(out: Path) -> dict[str, Any]:
 
 def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
     """The canonical score sheet of a run folder."""
-    from clothlab.cloth.objects import get_object
+    from clothlab.cloth.catalog import resolve_cloth, size_m
     from clothlab.protocols.runner import trial_files
     from clothlab.protocols.sheet import build_sheet
     from clothlab.protocols.strategies import get_strategy
@@ -64,14 +64,16 @@ def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
     out = Path(out)
     run = load_run(out)
     cfg = run["config"]
-    spec, obj = get_protocol(cfg["task"]), get_object(cfg["object_name"])
+    spec = get_protocol(cfg["task"])
+    measures = cfg.get("tshirt_measures")
+    obj = resolve_cloth(cfg["object_name"], None if measures is None else tuple(measures))
     strategy = get_strategy(cfg["strategy"])
     trials = _trial_results(out, int(cfg["trials"]), rejudge)
     table = _recorded_table(out, trials)
     return build_sheet(
         spec,
         object_name=cfg["object_name"],
-        object_size_m=(obj.length_m, obj.width_m),
+        object_size_m=size_m(obj),
         table_size_m=(table.length_m, table.width_m, table.height_m),
         start=cfg["start"],
         strategy=cfg["strategy"],
@@ -82,6 +84,7 @@ def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
         config={**cfg, "seeds": run["seeds"]},
         provenance=run["provenance"],
         files={str(t.trial): trial_files(out, t.trial) for t in trials},
+        variant=cfg.get("head"),
     )
 
 

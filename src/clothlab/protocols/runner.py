@@ -57,9 +57,14 @@ class RunCfg:
     """Trials run in parallel processes [-]."""
     video_every_s: float = 0.1
     """Time between video frames [s]."""
+    head: str | None = None
+    """Task 3: the head size (``sh``, ``bh``); None for the other tasks."""
+    tshirt_measures: tuple[float, ...] | None = None
+    """Task 3 with ``object_name="custom"``: the T-shirt's measures A, B, C, D [m], and
+    optionally its measured neck-ring length L_n [m] (the heads are then made from it)."""
 
     def __post_init__(self) -> None:
-        from clothlab.cloth.objects import get_object
+        from clothlab.cloth.catalog import resolve_cloth
         from clothlab.cloth.resolution import get_resolution
         from clothlab.protocols.strategies import get_strategy
         from clothlab.protocols.tasks import get_protocol
@@ -67,7 +72,12 @@ class RunCfg:
         spec = get_protocol(self.task)
         spec.check_start(self.start)
         spec.check_object(self.object_name)
-        get_object(self.object_name)
+        spec.check_variant(self.head)
+        if self.tshirt_measures is not None:
+            object.__setattr__(
+                self, "tshirt_measures", tuple(float(m) for m in self.tshirt_measures)
+            )
+        resolve_cloth(self.object_name, self.tshirt_measures)
         get_resolution(self.preset)
         strategy = get_strategy(self.strategy)
         if self.task not in strategy.supports:
@@ -88,8 +98,8 @@ class RunCfg:
         return int(np.random.SeedSequence([self.seed, trial]).generate_state(1)[0])
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain-data form (``run.json``)."""
-        return dataclasses.asdict(self)
+        """Plain-data form (``run.json``; tuples as lists, as JSON reads them back)."""
+        return json.loads(json.dumps(dataclasses.asdict(self)))
 
 
 def trial_dir(out: Path, trial: int) -> Path:
@@ -98,18 +108,48 @@ def trial_dir(out: Path, trial: int) -> Path:
 
 
 def _cloth_pose(world) -> tuple[np.ndarray, float]:
-    """The cloth's centre and yaw, as a calibrated camera would report it."""
-    q, c = world.positions(), world.mesh.corners
-    axis = q[c["+u-v"]] - q[c["-u-v"]]
+    """The cloth's centre and yaw, as a calibrated camera would report it.
+
+    The yaw is that of the rectangle's ``-u-v`` → ``+u-v`` edge, or a garment's ``-u`` → ``+u``
+    direction (from its left neck point to its right one).
+    """
+    q, mesh = world.positions(), world.mesh
+    a, b = ("neck_left", "neck_right") if hasattr(mesh, "points") else ("-u-v", "+u-v")
+    axis = q[mesh.vertex(b)] - q[mesh.vertex(a)]
     return q.mean(axis=0), float(np.arctan2(axis[1], axis[0]))
+
+
+def trial_scene(cfg: RunCfg, team: str):
+    """The scene a trial of ``cfg`` runs in: the task's cloth, table and (Task 3) head."""
+    from clothlab.cloth.catalog import resolve_cloth
+    from clothlab.cloth.resolution import get_resolution
+    from clothlab.platform.scene import SceneCfg, SolverCfg
+
+    obj = resolve_cloth(cfg.object_name, cfg.tshirt_measures)
+    extra = {}
+    if cfg.head is not None:
+        from clothlab.cloth.catalog import head_neck_length_m
+        from clothlab.platform.head import HeadCfg
+        from clothlab.platform.head_scene import HeadPlacementCfg
+        from clothlab.platform.table import TableCfg
+
+        # the head is made for the shirt: L_n is its simulated ring's (or a custom shirt's given)
+        head = HeadCfg(cfg.head, round(head_neck_length_m(obj), 4))
+        extra = {"head": HeadPlacementCfg(head),
+                 "table": TableCfg(1.40, 1.20, 0.73, enforce_protocol_ranges=False)}  # fmt: skip
+    return SceneCfg(
+        cloth=obj,
+        resolution=get_resolution(cfg.preset),
+        team=team,
+        solver=SolverCfg(self_contact=True),  # layers of a fold lie on each other
+        **extra,
+    )
 
 
 def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     """Run, record, judge and illustrate one trial; returns its result as a dict."""
-    from clothlab.cloth.objects import get_object
-    from clothlab.cloth.resolution import get_resolution
+    from clothlab.cloth.catalog import size_m
     from clothlab.platform.recording import read_recording, write_recording
-    from clothlab.platform.scene import SceneCfg, SolverCfg
     from clothlab.protocols.judge import judge_trial
     from clothlab.protocols.media import VideoRecorder
     from clothlab.protocols.setup import build_trial
@@ -118,14 +158,10 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     from clothlab.protocols.tasks import get_protocol
 
     wall0, seed = time.perf_counter(), cfg.trial_seed(trial)
-    spec, obj = get_protocol(cfg.task), get_object(cfg.object_name)
+    spec = get_protocol(cfg.task)
     strategy = get_strategy(cfg.strategy)()
-    scene = SceneCfg(
-        cloth=obj,
-        resolution=get_resolution(cfg.preset),
-        team=strategy.team,
-        solver=SolverCfg(self_contact=True),
-    )  # layers of a fold lie on each other
+    scene = trial_scene(cfg, strategy.team)
+    obj = scene.cloth
     ep, grasped = build_trial(
         scene, cfg.start, seed, np.random.default_rng(seed), cfg=strategy.trial_setup(cfg.start)
     )
@@ -133,7 +169,7 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     t_start = w.time_s
     video = VideoRecorder(cfg.video_every_s)
     ep.on_frame.append(video)
-    knowledge = Knowledge(strategy.assumptions, w.cfg.table, obj, _cloth_pose(w))
+    knowledge = Knowledge(strategy.assumptions, w.cfg.table, obj, _cloth_pose(w), scene.head)
     run = TrialRun(ep, spec, cfg.start, knowledge, grasped)
     try:
         strategy.run(run)
@@ -146,9 +182,12 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     rec.meta = {
         "task": cfg.task, "object": cfg.object_name, "start": cfg.start,
         "strategy": cfg.strategy, "trial": trial, "seed": seed, "preset": cfg.preset,
-        "team": strategy.team, "members": sorted(w.robots), "corners": dict(w.mesh.corners),
-        "cloth_area_m2": obj.length_m * obj.width_m, "cloth_size_m": [obj.length_m, obj.width_m],
-        "table": dataclasses.asdict(w.cfg.table),
+        "team": strategy.team, "members": sorted(w.robots), "corners": dict(w.mesh.named),
+        "cloth_area_m2": obj.area_m2, "cloth_size_m": list(size_m(obj)),
+        "table": dataclasses.asdict(w.cfg.table), "head_size": cfg.head,
+        "head": None if scene.head is None else dataclasses.asdict(scene.head),
+        "neck_ring": [int(i) for i in getattr(w.mesh, "neck_ring", ())],
+        "head_clearance_m": float(min(ep.head_clearance_m, 1.0)),
         "planned_grasps": {
             k: list(v) for k, v in strategy.planned_grasps(cfg.task, cfg.start).items()
         },
@@ -213,8 +252,10 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
     path = out / RUN_FILE
     if path.exists() and not overwrite:
         old = json.loads(path.read_text())["config"]
-        same = {k: v for k, v in old.items() if k not in ("trials", "workers")}
         now = {k: v for k, v in cfg.to_dict().items() if k not in ("trials", "workers")}
+        # keys added since a run was written (Task 3's) read as their defaults
+        same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None)
+                for k, v in now.items()}  # fmt: skip
         if same != now:
             raise ConfigError(
                 f"{out} holds a run with another config ({old}); use another --out or --overwrite"

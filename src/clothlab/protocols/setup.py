@@ -44,6 +44,16 @@ class TrialSetupCfg:
     hand-overs do)."""
     settle_s: float = 0.5
     """pg1/pg2: the robots hold still this long before the trial's clock starts [s]."""
+    pregrasp_points: tuple[str, ...] = ()
+    """Garments: the named points (``collar_front``…) a pre-grasped start holds, first the
+    left member's; empty for :data:`clothlab.cloth.garment_start.PREGRASP_POINTS`."""
+    opening_m: float = 0.0
+    """Garments held at two points: the panels hang this far apart at the collar, held open
+    (:func:`~clothlab.cloth.garment_start.garment_held_open`); 0 hangs them together [m]."""
+    lean_rad: float | None = None
+    """Pandas: hold with the tools leaning this far towards the other hand (or, holding one
+    point, the other robot) (:func:`~clothlab.robots.motion.leaning_down_pose`) [rad]; None for
+    :func:`~clothlab.robots.motion.grasp_pose`."""
 
     def __post_init__(self) -> None:
         require_positive("hold clearance", self.hold_clearance_m, "m")
@@ -51,10 +61,36 @@ class TrialSetupCfg:
         require_positive("settle time", self.settle_s, "s")
 
 
-def pregrasp_corners(start: str, mesh) -> tuple[str, ...]:
-    """The corner names a pre-grasped start holds: a long edge's two corners (pg2), one (pg1)."""
+def pregrasp_corners(start: str, mesh, cfg: TrialSetupCfg | None = None) -> tuple[str, ...]:
+    """The points a pre-grasped start holds: a long edge's two corners (pg2), one (pg1).
+
+    A garment holds its collar: the setup's ``pregrasp_points`` (as many as the start holds),
+    else :data:`clothlab.cloth.garment_start.PREGRASP_POINTS`.
+    """
+    count = {"pg2": 2, "pg1": 1}.get(start, 0)
+    if hasattr(mesh, "points"):
+        from clothlab.cloth.garment_start import PREGRASP_POINTS
+
+        chosen = cfg.pregrasp_points if cfg is not None and cfg.pregrasp_points else ()
+        return tuple(chosen or PREGRASP_POINTS.get(start, ()))[:count]
     long_edge = ("-u-v", "+u-v")  # the rectangle's u side is its length
-    return {"pg2": long_edge, "pg1": long_edge[:1]}.get(start, ())
+    return long_edge[:count]
+
+
+def _garment_hold(mesh, points, table, cfg: TrialSetupCfg, thickness: float, rng) -> np.ndarray:
+    """A garment hanging from its held collar points, at the setup's hold (with jitter)."""
+    from clothlab.cloth.garment_start import garment_hanging, garment_held_open
+
+    reach = float(np.ptp(mesh.rest_uv[:, 1]))
+    x, y = cfg.hold_centre_xy_m
+    dx, dy = rng.uniform(-cfg.hold_jitter_m, cfg.hold_jitter_m, size=2)
+    top = np.array([x + dx, y + dy, table.height_m + min(reach + cfg.hold_clearance_m,
+                                                         cfg.hold_height_max_m)])  # fmt: skip
+    if len(points) == 2 and cfg.opening_m > 0.0:
+        return garment_held_open(mesh, top, cfg.opening_m, thickness)
+    held = tuple(mesh.vertex(n) for n in points)
+    return garment_hanging(mesh, held, top, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]),
+                           0.0, thickness, thickness)  # fmt: skip
 
 
 def _settled_cloth(scene, start: str, seed: int) -> np.ndarray:
@@ -107,24 +143,34 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     from clothlab.robots.episode import Episode
     from clothlab.robots.ik import IKSolver
     from clothlab.robots.mjcf import build_team_model
-    from clothlab.robots.motion import TeamMotion, grasp_pose
+    from clothlab.robots.motion import TeamMotion, grasp_pose, leaning_down_pose
 
     cfg = cfg or TrialSetupCfg()
     mesh = cloth_mesh(scene)
-    corners = pregrasp_corners(start, mesh)
-    if corners:
-        thickness = scene.resolved_material.thickness_m
+    corners = pregrasp_corners(start, mesh, cfg)
+    thickness = scene.resolved_material.thickness_m
+    if corners and hasattr(mesh, "points"):
+        pos = _garment_hold(mesh, corners, scene.table, cfg, thickness, np.random.default_rng(seed))
+    elif corners:
         pos = _hanging_from(mesh, corners, scene.table, cfg, thickness, np.random.default_rng(seed))
     else:
         pos = _settled_cloth(scene, start, seed)
     world = ClothWorld(scene, mesh, pos)
-    model = build_team_model(scene.team)
+    model = build_team_model(team_cfg(scene))
     motion = TeamMotion(model, IKSolver(model))
-    grasped = _assign(world, [(c, pos[mesh.corners[c]]) for c in corners])
+    if hasattr(mesh, "points"):  # the setup names the garment's points, left member first
+        left_first = sorted(world.robots, key=lambda k: world.robots[k].base_xyz_m[0])
+        grasped = dict(zip(left_first, corners, strict=False))
+    else:
+        grasped = _assign(world, [(c, pos[mesh.vertex(c)]) for c in corners])
     if grasped:
-        anchor = {m: pos[mesh.corners[c]] for m, c in grasped.items()}
-        result = motion.ik.solve({m: grasp_pose(model, m, p) for m, p in anchor.items()},
-                                 q0=motion.qpos, frozen=motion.held_bases)  # fmt: skip
+        anchor = {m: pos[mesh.vertex(c)] for m, c in grasped.items()}
+        if cfg.lean_rad is None:
+            poses = {m: grasp_pose(model, m, p) for m, p in anchor.items()}
+        else:
+            poses = {m: leaning_down_pose(p, _inward(world, m, anchor), cfg.lean_rad)
+                     for m, p in anchor.items()}  # fmt: skip
+        result = motion.ik.solve(poses, q0=motion.qpos, frozen=motion.held_bases)
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
         motion.qpos = result.q.copy()
@@ -139,6 +185,30 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
             raise ClothlabError(f"{', '.join(lost)}: lost the {start} hold while it settled")
         ep.rec = type(ep.rec)()  # the trial's record starts now
     return ep, grasped
+
+
+def _inward(world, member: str, anchor: dict) -> np.ndarray:
+    """Horizontal direction from a member's hold to the other hold, or to the other robot."""
+    here = np.asarray(anchor[member], dtype=float)
+    others = [np.asarray(p, dtype=float) for m, p in anchor.items() if m != member]
+    if not others:
+        others = [np.asarray(r.base_xyz_m, dtype=float) for k, r in world.robots.items()
+                  if k != member]  # fmt: skip
+    d = others[0] - here
+    d[2] = 0.0
+    return d / max(float(np.linalg.norm(d)), 1e-9)
+
+
+def team_cfg(scene):
+    """The scene's robot team as its IK model sees it: with the head's obstacles, if any."""
+    from clothlab.robots.mjcf import get_team
+
+    team = get_team(scene.team)
+    if scene.head is None:
+        return team
+    from clothlab.platform.head_scene import head_obstacles
+
+    return team.with_obstacles(*head_obstacles(scene.head, scene.table.height_m))
 
 
 def _assign(world, points: list[tuple[str, np.ndarray]]) -> dict[str, str]:

@@ -7,7 +7,8 @@ Layout::
 
     format, format_version          "clothlab-score-sheet", 1
     task, task_number, title        "towel", 2, "Task 2: towel folding"
-    object, object_code             "towel-big", "[bt]"
+    object, object_code             "towel-big", "[bt]" (Task 3: the head's code, "[sh]")
+    variant                         Task 3: the head size "sh" / "bh"; else null
     object_size_m, table_size_m     [length, width], [length, width, height]
     start, strategy, team           "pg2", "towel-fold", "panda-pair"
     phases                          per segment, the phases it has: [["MAN"], ["GR1","GR2","MAN"]…]
@@ -15,7 +16,7 @@ Layout::
     summary                         clothlab.protocols.summary.summary(...)
     assumptions                     [{"key", "text", "used"}] — the six of the benchmark document
     new_assumptions                 further assumptions the strategy declares, in words
-    planned_grasps                  label → (u, v) material coordinates [m]
+    planned_grasps                  label → (a, b): fractions of the length and width from -u-v
     published                       the real-robot baseline's row of Paper C Table C.2, or null
     seeds, config, provenance       per-trial seeds; the resolved run config; git and versions
     notes                           remarks the report shows (formula discrepancies, limits)
@@ -60,12 +61,18 @@ def build_sheet(
     config: dict[str, Any],
     provenance: dict[str, Any],
     files: dict[str, dict[str, Any]] | None = None,
+    variant: str | None = None,
 ) -> dict[str, Any]:
-    """Assemble the canonical score sheet (see the module docstring for the layout)."""
+    """Assemble the canonical score sheet (see the module docstring for the layout).
+
+    ``variant`` is the task's further sub-task parameter (Task 3: the head size); the sheet's
+    ``object_code`` is then the variant's code (``[sh]``), which keys the template block.
+    """
     trials = sorted(trials, key=lambda t: t.trial)
     segments = max((len(t.segments) for t in trials), default=1)
     notes = [ROTATION_NOTE] if spec.task == 1 else []
     planned = trials[0].planned_grasps if trials else {}
+    code = spec.sheet_code(object_name, variant)
     return {
         "format": FORMAT_NAME,
         "format_version": FORMAT_VERSION,
@@ -73,7 +80,8 @@ def build_sheet(
         "task_number": spec.task,
         "title": spec.title,
         "object": object_name,
-        "object_code": spec.code(object_name),
+        "object_code": code,
+        "variant": variant,
         "object_size_m": list(object_size_m),
         "table_size_m": list(table_size_m),
         "start": start,
@@ -81,13 +89,14 @@ def build_sheet(
         "team": team,
         "phases": [list(spec.phases(start, i)) for i in range(segments)],
         "trials": [t.to_dict() for t in trials],
-        "summary": summary(spec, trials, assumptions, new_assumptions),
+        "summary": summary(spec, trials, assumptions, new_assumptions, start),
         "assumptions": [
-            {"key": a.key, "text": a.text, "used": a.key in assumptions} for a in spec.assumptions
+            {"key": a.key, "text": a.text, "used": a.key in assumptions}
+            for a in spec.assumptions_for(start)
         ],
         "new_assumptions": list(new_assumptions),
         "planned_grasps": {k: list(v) for k, v in planned.items()},
-        "published": published_row(spec.task, spec.code(object_name), start),
+        "published": published_row(spec.task, code, start),
         "seeds": [t.seed for t in trials],
         "config": config,
         "provenance": provenance,

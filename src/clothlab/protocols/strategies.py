@@ -12,11 +12,13 @@ from clothlab.registry import lookup
 
 
 def _builtin() -> dict[str, type]:
+    from clothlab.protocols.baselines.dressing import StrategyDressing
     from clothlab.protocols.baselines.idle import StrategyIdle
     from clothlab.protocols.baselines.tablecloth_spread import StrategyTableclothSpread
     from clothlab.protocols.baselines.towel_fold import StrategyTowelFold
 
-    return {s.name: s for s in (StrategyTableclothSpread, StrategyTowelFold, StrategyIdle)}
+    builtin = (StrategyTableclothSpread, StrategyTowelFold, StrategyDressing, StrategyIdle)
+    return {s.name: s for s in builtin}
 
 
 STRATEGIES: dict[str, type] = {}

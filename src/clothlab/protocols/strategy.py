@@ -45,14 +45,20 @@ class Observation:
     """Member → whether its gripper holds cloth (a gripper's width sensor tells)."""
     wrist_force_world_N: dict[str, np.ndarray]
     """Member → last wrist force reading, world axes [N]."""
+    forces_converged: bool = True
+    """Whether the last force readings come from a converged force solve (the simulator's
+    certificate; a reading from an unconverged solve is not a measurement)."""
+    ee_force_world_N: dict[str, np.ndarray] | None = None
+    """Member → the end-effector force estimated from the joint torques, world axes [N] (the
+    Pandas' link-side torque sensors); None where the robots have none."""
 
 
 class Knowledge:
     """The cloth and table facts a strategy may use, gated by its declared assumptions."""
 
-    def __init__(self, assumptions: frozenset[str], table, cloth, cloth_pose):
-        self._assumptions, self._table, self._cloth, self._pose = (
-            assumptions, table, cloth, cloth_pose,
+    def __init__(self, assumptions: frozenset[str], table, cloth, cloth_pose, head=None):
+        self._assumptions, self._table, self._cloth, self._pose, self._head = (
+            assumptions, table, cloth, cloth_pose, head,
         )  # fmt: skip
 
     def _need(self, key: str, what: str) -> None:
@@ -67,9 +73,24 @@ class Knowledge:
         return self._table
 
     def cloth_size_m(self) -> tuple[float, float]:
-        """The cloth's length and width [m]."""
+        """The cloth's length and width [m] (a T-shirt's B and its flat body width)."""
+        from clothlab.cloth.catalog import size_m
+
         self._need("cloth_dimensions", "the cloth's size")
-        return self._cloth.length_m, self._cloth.width_m
+        return size_m(self._cloth)
+
+    def garment(self):
+        """The T-shirt's measures (:class:`clothlab.cloth.tshirt.TShirtCfg`)."""
+        self._need("cloth_dimensions", "the T-shirt's measures")
+        return self._cloth
+
+    def head(self):
+        """The head's shape and pose (:class:`clothlab.platform.head_scene.HeadPlacementCfg`)."""
+        self._need("head_position", "the head's position")
+        self._need("head_shape", "the head's shape")
+        if self._head is None:
+            raise AssumptionError("this task has no head")
+        return self._head
 
     def cloth_pose(self) -> tuple[np.ndarray, float]:
         """The cloth's centre [m] and yaw [rad] as laid out by the start configuration."""
@@ -166,11 +187,17 @@ class TrialRun:
         from clothlab.cloth.measure.topview import render_top_view
 
         w, ep = self.episode.world, self.episode
-        view = render_top_view(w.positions(), w.mesh.faces, w.cfg.table)
+        pos, faces, head = w.positions(), w.mesh.faces, w.cfg.head
+        if head is not None:  # the head hides the cloth under it and shows where none covers it
+            from clothlab.platform.head_scene import hidden_faces, paint_head
+
+            faces = faces[~hidden_faces(head, w.cfg.table.height_m, pos, faces)]
+        view = render_top_view(pos, faces, w.cfg.table)
+        image = view.image if head is None else paint_head(view, head)
         last = ep.last_sample or {}
         return Observation(
             time_s=w.time_s,
-            top_view=view.image,
+            top_view=image,
             top_view_mpp=view.metres_per_pixel,
             top_view_origin_m=view.origin_xy,
             tool_positions_m={p: h.tool_pose()[0] for p, h in ep.hands.items()},
@@ -179,4 +206,9 @@ class TrialRun:
                 p: np.asarray(last.get(f"ft_force_world_{p}", np.zeros(3)), dtype=float)
                 for p in ep.hands
             },
+            forces_converged=bool(last.get("force_converged", True)),
+            ee_force_world_N={
+                p: np.asarray(last[f"ee_force_estimate_world_{p}"], dtype=float)
+                for p in ep.hands if f"ee_force_estimate_world_{p}" in last
+            } or None,
         )  # fmt: skip

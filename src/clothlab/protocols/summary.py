@@ -47,14 +47,21 @@ def segment_summary(trials: list[TrialResult], index: int) -> dict[str, Any]:
     }
 
 
-def summary(spec: ProtocolSpec, trials: list[TrialResult], assumptions: frozenset[str],
-            new_assumptions: tuple[str, ...]) -> dict[str, Any]:  # fmt: skip
+def summary(
+    spec: ProtocolSpec,
+    trials: list[TrialResult],
+    assumptions: frozenset[str],
+    new_assumptions: tuple[str, ...],
+    start: str | None = None,
+) -> dict[str, Any]:
     """The sub-task summary: one entry per segment, plus the assumptions used."""
     segments = max((len(t.segments) for t in trials), default=0)
+    start = start or (trials[0].start if trials else spec.starts[0])
+    listed = spec.assumptions_for(start)
     return {
         "trials": len(trials),
         "segments": [segment_summary(trials, i) for i in range(segments)],
-        "assumptions_used": [a.key for a in spec.assumptions if a.key in assumptions],
-        "assumptions_count": f"{sum(a.key in assumptions for a in spec.assumptions)}/6",
+        "assumptions_used": [a.key for a in listed if a.key in assumptions],
+        "assumptions_count": f"{sum(a.key in assumptions for a in listed)}/{len(listed)}",
         "new_assumptions": list(new_assumptions),
     }

@@ -2,7 +2,8 @@
 
 A :class:`ProtocolSpec` is everything the runner and the score sheets need to know about a task;
 nothing about a task is hard-coded elsewhere. The registry :data:`PROTOCOLS` holds ``tablecloth``
-(Task 1, spreading) and ``towel`` (Task 2, folding).
+(Task 1, spreading), ``towel`` (Task 2, folding) and ``dressing`` (Task 3, partial dressing, whose
+sub-tasks also vary by head size: its *variants* ``sh`` and ``bh``).
 
 Phases (SPEC §2): GR1 grasps the first point, GR2 the second with the other hand, MAN is the
 manipulation. pg2 starts with both points grasped (MAN only), pg1 with one (GR2, MAN); every
@@ -29,6 +30,9 @@ class Assumption:
     """Short machine name, e.g. ``"table_position"``."""
     text: str
     """The assumption as the score sheet lists it."""
+    starts: tuple[str, ...] = ()
+    """The start configurations it applies to; empty for all (Task 3's T-shirt position is
+    listed for ``ft`` and ``fd`` only)."""
 
 
 def _assumptions(cloth: str) -> tuple[Assumption, ...]:
@@ -59,7 +63,7 @@ class ProtocolSpec:
     starts: tuple[str, ...]
     """Start configurations of the task, in the score sheet's order."""
     assumptions: tuple[Assumption, ...]
-    """The six assumptions of the benchmark document."""
+    """The assumptions of the benchmark document (six; Task 3 lists seven, one for ft/fd)."""
     folds: int
     """Manipulation segments scored on their own: 1 for spreading, up to 3 folds for the towel."""
     measurements: tuple[str, ...]
@@ -68,12 +72,43 @@ class ProtocolSpec:
     """File name of the official scoring-sheet template (shipped in ``protocols/templates``)."""
     default_team: str
     """The robot team of the task's baseline."""
+    variants: tuple[str, ...] = ()
+    """Further sub-task parameter (Task 3: the head size ``sh``/``bh``); empty for none."""
+    variant_codes: tuple[str, ...] = ()
+    """The benchmark's code of each variant (``[sh]``); it keys the sheet blocks and Table C.2."""
+    force_series: str = "ft_force_world"
+    """Recorded series the end-effector forces come from (``ft_force_world`` is the wrist F/T
+    sensor; ``ee_force_estimate_world`` the estimate from the Panda's joint torques)."""
 
     def __post_init__(self) -> None:
-        if len(self.assumptions) != 6:
-            raise ConfigError(f"{self.name}: a benchmark lists six assumptions")
+        if len(self.assumptions) < 6:
+            raise ConfigError(f"{self.name}: a benchmark lists at least six assumptions")
         if len(self.codes) != len(self.objects):
             raise ConfigError(f"{self.name}: one code per object")
+        if len(self.variant_codes) != len(self.variants):
+            raise ConfigError(f"{self.name}: one code per variant")
+
+    def assumptions_for(self, start: str) -> tuple[Assumption, ...]:
+        """The assumptions that apply to a start configuration (the sheet's ``n`` of ``k/n``)."""
+        return tuple(a for a in self.assumptions if not a.starts or start in a.starts)
+
+    def check_variant(self, variant: str | None) -> None:
+        """Refuse a missing, unknown or superfluous variant (listing the valid ones)."""
+        if not self.variants:
+            if variant is not None:
+                raise ConfigError(f"task {self.name!r} has no variants (got {variant!r})")
+            return
+        if variant not in self.variants:
+            raise ConfigError(
+                f"task {self.name!r} needs one of {', '.join(self.variants)} (got {variant!r})"
+            )
+
+    def sheet_code(self, obj: str, variant: str | None = None) -> str:
+        """The code that keys a sub-task's sheet block: the variant's, else the object's."""
+        if self.variants:
+            self.check_variant(variant)
+            return self.variant_codes[self.variants.index(variant)]
+        return self.code(obj)
 
     def phases(self, start: str, segment: int = 0) -> tuple[str, ...]:
         """The phases a trial from ``start`` has in manipulation segment ``segment`` (0-based)."""
@@ -131,6 +166,36 @@ PROTOCOLS: dict[str, ProtocolSpec] = {
         default_team="panda-pair",
     ),
 }
+
+
+def _dressing_assumptions() -> tuple[Assumption, ...]:
+    return (
+        Assumption("head_position", "Head position"),
+        Assumption("head_color", "Head color"),
+        Assumption("head_shape", "Head shape"),
+        Assumption("cloth_color", "T-shirt color"),
+        Assumption("cloth_dimensions", "T-shirt dimensions"),
+        Assumption("cloth_position", "T-shirt position", starts=("ft", "fd")),
+        Assumption("illumination", "Illumination changes"),
+    )
+
+
+PROTOCOLS["dressing"] = ProtocolSpec(
+    name="dressing",
+    task=3,
+    title="Task 3: partial dressing",
+    objects=("zara-l", "hm-s", "hm-female-s", "custom"),
+    codes=("", "", "", ""),
+    starts=("pg2", "pg1", "cr", "ft", "fd"),
+    assumptions=_dressing_assumptions(),
+    folds=1,
+    measurements=("head_force_min_N", "head_force_avg_N", "head_force_max_N"),
+    template="Scoring_sheet_Task3_RAL-SI-2020-B19-0832_3-V1.0.xlsx",
+    default_team="panda-pair-dressing",
+    variants=("sh", "bh"),
+    variant_codes=("[sh]", "[bh]"),
+    force_series="ee_force_estimate_world",
+)
 
 
 def get_protocol(name: str) -> ProtocolSpec:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from clothlab.platform.equilibrium import EquilibriumSolver
+from clothlab.platform.equilibrium import EquilibriumCfg, EquilibriumSolver
 from clothlab.platform.hands import Hand
 from clothlab.platform.recording import Recording
 from clothlab.platform.sensors import SensorFT, SensorFTCfg, wrench_on_hand
@@ -73,7 +73,12 @@ class Episode:
         self._interval, self._next_solve = self.solve_every, 0
         self.hands = {p: Hand(world, p) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
-        self.equilibrium = EquilibriumSolver(world)
+        # a limp garment (jersey: a tenth of a towel's bending stiffness, two layers) needs a
+        # longer cold solve: measured 60 Newton iterations for a held T-shirt, 6 warm after it
+        garment = hasattr(world.mesh, "points")
+        self.equilibrium = EquilibriumSolver(
+            world, EquilibriumCfg(iterations=128) if garment else None
+        )
         self.rec = Recording()
         self.last_eq = None
         self._v_before = None  # cloth velocities before the last frame's step
@@ -84,9 +89,16 @@ class Episode:
         self._rng = rng
         self.state: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self.dynamics = _fixed_base_dynamics(world)
+        self.head = world.cfg.head
+        self._head_reach = 1.5 * world.cfg.resolved_material.thickness_m
+        self.head_clearance_m = np.inf  # the robots' smallest distance to the head so far
         for prefix in world.robots:
             q = motion.arm_q(prefix)
             self._pose(prefix, (q, np.zeros_like(q), np.zeros_like(q)))
+
+    def spawn_rng(self) -> np.random.Generator:
+        """A generator for a strategy's own randomness, seeded from the trial's."""
+        return np.random.default_rng(int(self._rng.integers(2**63 - 1)))
 
     def event(self, kind: str, **detail) -> None:
         """Record an event now."""
@@ -171,14 +183,45 @@ class Episode:
         for callback in self.on_frame:
             callback(self)
 
+    def _head_contacts(self) -> dict:
+        """The cloth vertices touching the head, as a unilateral contact group."""
+        if self.head is None:
+            return {}
+        from clothlab.platform.head_scene import head_contacts
+
+        w = self.world
+        idx, normals = head_contacts(
+            self.head, w.cfg.table.height_m, w.positions(), self._head_reach
+        )
+        return {"head": (idx, normals)} if idx.size else {}
+
+    def _check_head(self) -> None:
+        """Record the robots' clearance to the head; an event when a robot touches it."""
+        if self.head is None or not self.state:
+            return
+        from clothlab.platform.head_scene import robot_head_clearance
+
+        team, q = self.motion.team, self.motion.qpos.copy()
+        for prefix, (arm_q, _, _) in self.state.items():
+            q[list(team.member(prefix).arm_qpos)] = arm_q
+        clearance, who = robot_head_clearance(team, q)
+        if clearance <= 0.0 and self.head_clearance_m > 0.0:
+            self.event("head_collision", member=who, distance_m=clearance)
+        self.head_clearance_m = min(self.head_clearance_m, clearance)
+
     def _sense(self) -> None:
         w = self.world
+        self._check_head()
         groups = {h.anchor_name: h.vertices for h in self.hands.values() if h.vertices.size}
-        changed = self.last_eq is None or set(groups) != set(self.last_eq.forces_N) - {"support"}
-        if groups and (changed or w.frame >= self._next_solve):
+        contacts = self._head_contacts()  # they join every solve; only a grasp change forces one
+        changed = self.last_eq is None or set(groups) != set(self.last_eq.forces_N) - {
+            "support",
+            "head",
+        }
+        if (groups or contacts) and (changed or w.frame >= self._next_solve):
             v, a = self._motion()
             self.last_eq = self.equilibrium.solve(
-                groups, accelerations=a, velocities=v, warm_start=True
+                groups, accelerations=a, velocities=v, warm_start=True, contacts=contacts
             )
             # back off while the balance does not close (cloth dragged over the table, where a
             # solve takes long and its reading is unusable); back to the full rate once it does
@@ -187,7 +230,7 @@ class Episode:
                 min(2 * self._interval, self.backoff_max) if failed else self.solve_every
             )
             self._next_solve = w.frame + self._interval
-        elif not groups:
+        elif not groups and not contacts:
             self.last_eq = None
         eq = self.last_eq
         truth = {}
@@ -235,6 +278,9 @@ class Episode:
                 tau, estimate = self._joint_torques(prefix, r @ true[:3], r @ true[3:])
                 samples[f"tau_{prefix}"] = tau
                 samples[f"ee_force_estimate_world_{prefix}"] = estimate
+        if self.head is not None:  # the cloth's force on the head (a load cell in its stand)
+            on_head = eq.forces_N.get("head") if eq is not None else None
+            samples["head_force_world"] = np.zeros(3) if on_head is None else -on_head
         samples["balance_error_N"] = eq.balance_error_N if eq else 0.0
         samples["force_converged"] = bool(eq.converged) if eq else True
         return samples

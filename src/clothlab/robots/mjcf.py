@@ -80,6 +80,24 @@ class MemberCfg:
         get_robot(self.robot)
 
 
+@dataclass(frozen=True)
+class CapsuleCfg:
+    """A static capsule obstacle (the dressing head) in the team's world frame."""
+
+    name: str
+    """Geom name."""
+    from_m: tuple[float, float, float]
+    """One end of the capsule's axis segment [m]."""
+    to_m: tuple[float, float, float]
+    """The other end [m]."""
+    radius_m: float
+    """Radius [m]."""
+
+    def __post_init__(self) -> None:
+        if self.radius_m <= 0:
+            raise ConfigError(f"capsule {self.name!r}: radius_m must be > 0, got {self.radius_m}")
+
+
 #: The cloth table of the benchmark: 1.20 × 0.70 × 0.73 m, long side along x, centred at x = y = 0.
 TABLE = BoxCfg("table", center_m=(0.0, 0.0, 0.365), size_m=(1.20, 0.70, 0.73))
 
@@ -94,8 +112,13 @@ class TeamCfg:
     """The robots."""
     description: str
     """What it is, with the layout in words."""
-    obstacles: tuple[BoxCfg, ...] = (TABLE,)
-    """Static boxes IK keeps the arms away from."""
+    obstacles: tuple[BoxCfg | CapsuleCfg, ...] = (TABLE,)
+    """Static boxes and capsules IK keeps the arms away from."""
+    robots_touch_cloth: bool = True
+    """Whether the robots' bodies collide with the cloth in the cloth world. Off, the hands hold
+    cloth only through the pinch model and the robots pass through the rest of it: a link
+    pressing on the cloth loads it with contact forces that the converged force solve does not
+    attribute to anyone (a T-shirt's sleeves hang across the dressing Pandas' forearms)."""
 
     def __post_init__(self) -> None:
         prefixes = [m.prefix for m in self.members]
@@ -108,8 +131,14 @@ class TeamCfg:
         """This team with one more static box obstacle (a new config; models are per config)."""
         if any(o.name == name for o in self.obstacles):
             raise ConfigError(f"team {self.name!r} already has an obstacle named {name!r}")
-        box = BoxCfg(name, center_m, size_m)
-        return dataclasses.replace(self, obstacles=(*self.obstacles, box))
+        return self.with_obstacles(BoxCfg(name, center_m, size_m))
+
+    def with_obstacles(self, *obstacles: BoxCfg | CapsuleCfg) -> TeamCfg:
+        """This team with more static obstacles (a new config; models are per config)."""
+        names = [o.name for o in (*self.obstacles, *obstacles)]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"team {self.name!r}: obstacle names must be distinct, got {names}")
+        return dataclasses.replace(self, obstacles=(*self.obstacles, *obstacles))
 
 
 _TABLE_TOP_M = TABLE.size_m[2]
@@ -123,6 +152,12 @@ _TIAGO_Y_M = TABLE.size_m[1] / 2 + 0.45
 #: The spreading layout: TIAGos 0.8 m beyond the table's short ends, in front of its front long
 #: side, both facing +y, so that they hold a 2.4 m tablecloth edge between them and drive across.
 _SPREAD_X_M, _SPREAD_Y_M = 1.40, -1.10
+
+#: The dressing work surface (Task 3 allows any surface the T-shirt spreads on): 1.40 × 1.20 m.
+DRESSING_TABLE = BoxCfg("table", center_m=(0.0, 0.0, 0.365), size_m=(1.40, 1.20, 0.73))
+#: Two Pandas side by side on its front part, 0.83 m apart as in the paper's dressing setup,
+#: facing +y (the head stands 0.40 m in front of them, between them; a lying T-shirt beyond it).
+_DRESS_X_M, _DRESS_Y_M = 0.415, -0.45
 
 TEAMS: dict[str, TeamCfg] = {
     t.name: t
@@ -160,6 +195,17 @@ TEAMS: dict[str, TeamCfg] = {
             ),
             description="two TIAGos beyond the table's short ends at x = ∓1.40 m, y = -1.10 m, "
             "both facing +y (across the table): they carry a tablecloth's long edge over it",
+        ),
+        TeamCfg(
+            name="panda-pair-dressing",
+            members=(
+                MemberCfg("left", "panda", (-_DRESS_X_M, _DRESS_Y_M, _TABLE_TOP_M), math.pi / 2),
+                MemberCfg("right", "panda", (_DRESS_X_M, _DRESS_Y_M, _TABLE_TOP_M), math.pi / 2),
+            ),
+            description="two Pandas side by side on a 1.40 × 1.20 m dressing table at x = ∓0.415 "
+            "m, y = -0.45 m, both facing +y (the paper's dressing layout: bases 0.83 m apart)",
+            obstacles=(DRESSING_TABLE,),
+            robots_touch_cloth=False,  # the sleeves hang across the arms
         ),
     )
 }
@@ -307,10 +353,14 @@ def team_mjcf_xml(team: TeamCfg, collision: str = "primitive") -> tuple[str, dic
             group=5,
         )
         mount.attach(child)
-    for box in team.obstacles:
-        half = [s / 2 for s in box.size_m]
+    for ob in team.obstacles:
+        if isinstance(ob, CapsuleCfg):
+            arena.worldbody.add("geom", name=ob.name, type="capsule", fromto=(*ob.from_m, *ob.to_m),
+                                size=[ob.radius_m], group=COLLISION_GROUP)  # fmt: skip
+            continue
+        half = [s / 2 for s in ob.size_m]
         arena.worldbody.add(
-            "geom", name=box.name, type="box", pos=box.center_m, size=half, group=COLLISION_GROUP
+            "geom", name=ob.name, type="box", pos=ob.center_m, size=half, group=COLLISION_GROUP
         )
     return arena.to_xml_string(precision=17), arena.get_assets()
 

@@ -257,6 +257,22 @@ def tool_down_pose(position_m, facing_x: float) -> Pose:
     return Pose.from_matrix(tuple(float(v) for v in position_m), rot)
 
 
+def leaning_down_pose(position_m, inward, tilt: float) -> Pose:
+    """A tool pose pointing down and leaning ``tilt`` [rad] towards the horizontal ``inward``.
+
+    The wrist sits outwards of the tool centre point and the fingers close across ``inward``:
+    two Pandas facing the same way hold a collar between them so, their hands' bodies kept
+    apart and off what lies between the hands (the dressing head).
+    """
+    up = np.array([0.0, 0.0, 1.0])
+    inward = np.asarray(inward, dtype=float)
+    inward = inward / np.linalg.norm(inward)
+    approach = np.sin(tilt) * inward - np.cos(tilt) * up
+    closing = np.cross(up, inward)
+    rot = np.column_stack([np.cross(closing, approach), closing, approach])
+    return Pose.from_matrix(tuple(float(v) for v in position_m), rot)
+
+
 def grasp_pose(team: TeamModel, prefix: str, position_m):
     """The pose a member's tool takes to pinch cloth at ``position_m``.
 

@@ -1,6 +1,9 @@
 """Realistic score sheets for the renderer tests: a towel and a tablecloth sub-task."""
 
+import csv
+import shutil
 import struct
+import subprocess
 import zlib
 
 import pytest
@@ -199,3 +202,22 @@ def run_dir(tmp_path):
         (tmp_path / "trial1" / name).write_bytes(png_bytes())
     (tmp_path / "trial1" / "video.mp4").write_bytes(b"\x00\x00\x00\x18ftypmp42")
     return tmp_path
+
+
+@pytest.fixture
+def recompute(tmp_path):
+    """``recompute(xlsx)``: the workbook as LibreOffice computes it (headless CSV export of its
+    first sheet), as rows of strings. Needs ``soffice`` (``make test-all`` installs it)."""
+
+    def run(xlsx) -> list[list[str]]:
+        soffice = shutil.which("soffice")
+        assert soffice, "LibreOffice is not installed (apt-get install libreoffice-calc)"
+        subprocess.run(
+            [soffice, "--headless", f"-env:UserInstallation=file://{tmp_path}/lo-profile",
+             "--convert-to", "csv", "--outdir", str(tmp_path), str(xlsx)],
+            check=True, capture_output=True, timeout=180,
+        )  # fmt: skip
+        with (tmp_path / f"{xlsx.stem}.csv").open() as f:
+            return list(csv.reader(f))
+
+    return run

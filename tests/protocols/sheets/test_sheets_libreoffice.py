@@ -6,26 +6,11 @@ agree; the rotation cell follows the template's formula, not the paper's (SPEC Â
 what the report says. ``make test-all`` installs ``libreoffice-calc`` if it is missing.
 """
 
-import csv
 import math
-import shutil
-import subprocess
 
 import pytest
 
 from clothlab.protocols.sheets.xlsx import fill_template
-
-
-def _recomputed(xlsx, tmp_path) -> list[list[str]]:
-    soffice = shutil.which("soffice")
-    assert soffice, "LibreOffice is not installed (apt-get install libreoffice-calc)"
-    subprocess.run(
-        [soffice, "--headless", f"-env:UserInstallation=file://{tmp_path}/lo-profile",
-         "--convert-to", "csv", "--outdir", str(tmp_path), str(xlsx)],
-        check=True, capture_output=True, timeout=180,
-    )  # fmt: skip
-    with (tmp_path / f"{xlsx.stem}.csv").open() as f:
-        return list(csv.reader(f))
 
 
 def _cell(rows, ref: str) -> str:
@@ -38,9 +23,9 @@ def _percent(text: str) -> float:
 
 
 @pytest.mark.slow
-def test_towel_fold_errors_recompute_as_clothlab_computed_them(tmp_path, towel_factory):
+def test_towel_fold_errors_recompute_as_clothlab_computed_them(tmp_path, towel_factory, recompute):
     sheet = towel_factory("pg2")
-    rows = _recomputed(fill_template([sheet], tmp_path / "towel.xlsx"), tmp_path)
+    rows = recompute(fill_template([sheet], tmp_path / "towel.xlsx"))
     checked = 0
     for k, trial in enumerate(sheet["trials"]):
         seg = trial["segments"][0]
@@ -56,10 +41,10 @@ def test_towel_fold_errors_recompute_as_clothlab_computed_them(tmp_path, towel_f
 
 @pytest.mark.slow
 def test_tablecloth_errors_recompute_and_the_rotation_follows_the_template(
-    tmp_path, tablecloth_factory
+    tmp_path, tablecloth_factory, recompute
 ):
     sheet = tablecloth_factory("pg1")
-    rows = _recomputed(fill_template([sheet], tmp_path / "tablecloth.xlsx"), tmp_path)
+    rows = recompute(fill_template([sheet], tmp_path / "tablecloth.xlsx"))
     checked = 0
     for k, trial in enumerate(sheet["trials"]):
         seg = trial["segments"][0]

@@ -21,7 +21,7 @@ def test_towel_markdown(towel_sheet):
     assert "| time [s] | 23.00 | 24.35 |" in md
     assert "| F max [N] | 9.75 | not reported |" in md
     assert "Assumptions used: 2/6" in md and "- Towel dimensions: used" in md
-    assert "- g2: (u, v) = (0.000, 0.500) m" in md
+    assert "- g2: (a, b) = (0.000, 0.500) of the length and width" in md
     assert "0123456789abcdef0123456789abcdef01234567" in md
     assert "1001, 1002, 1003, 1004, 1005" in md
     assert "MAN failed: fold not flat" in md

@@ -65,7 +65,7 @@ def test_towel_workbook(tmp_path, towel_factory):
     assert [ws[f"{c}57"].value for c in "BCD"] == [1, 1, 1]
     assert [ws[f"X{r}"].value for r in range(18, 23)] == ["NO", "YES", "NO", "NO", "YES"]
     assert ws["Z18"].value == "NO"
-    assert "g2 (u, v) = (0.000, 0.500) m" in ws["E8"].value
+    assert "g2 (a, b) = (0.000, 0.500)" in ws["E8"].value
     assert "[pg2]" in ws["E8"].value and "[cr]" in ws["E8"].value
     assert ws["B27"].value == "[bt] or [st]"  # the pg1 block was not filled
     assert_template_kept(load_template("towel"), wb, set(cell_values([pg2, cr])))

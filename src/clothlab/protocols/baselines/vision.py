@@ -64,3 +64,35 @@ def extreme_cloth_point(obs, direction_xy) -> np.ndarray | None:
     if not len(pts):
         return None
     return pts[np.argmax(pts @ np.asarray(direction_xy, dtype=float))]
+
+
+def head_mask(image: np.ndarray, tolerance: int = 40) -> np.ndarray:
+    """``(H, W)`` pixels of the head's known colour (``head_color`` assumption)."""
+    from clothlab.platform.head_scene import HEAD_BGR
+
+    diff = np.abs(image.astype(int) - np.asarray(HEAD_BGR, dtype=int)).max(axis=-1)
+    return diff <= tolerance
+
+
+def head_free_halves(obs, centre_xy, radius_m: float, yaw: float) -> tuple[float, float]:
+    """Free (seen) fraction of each half of the head's circle in the top view.
+
+    The circle of the head (known position and size) is split by the line through its centre
+    along the formation's axis, ``(-sin yaw, cos yaw)``: the first half lies towards
+    ``(cos yaw, sin yaw)``'s negative side (the left at yaw 0), the second towards its positive.
+
+    Returns:
+        ``(left, right)``: the fraction of each half's pixels that see the head, not cloth.
+    """
+    mask, mpp = head_mask(obs.top_view), obs.top_view_mpp
+    h, w = mask.shape
+    x0, y0 = obs.top_view_origin_m
+    xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
+    ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
+    disc = xs[None, :] ** 2 + ys[:, None] ** 2 < radius_m**2
+    side = np.cos(yaw) * xs[None, :] + np.sin(yaw) * ys[:, None]
+    out = []
+    for half in (disc & (side < 0), disc & (side >= 0)):
+        n = int(half.sum())
+        out.append(float((mask & half).sum() / n) if n else 0.0)
+    return out[0], out[1]

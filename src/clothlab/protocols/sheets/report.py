@@ -4,7 +4,9 @@
 :class:`~clothlab.protocols.sheets.blocks.Section`, each a heading and a few blocks (tables,
 text, lists, code, trial files). The Markdown and HTML renderers only lay these out, so both
 always show the same numbers. Units: success rates and quality errors in percent, times in
-seconds, forces in newtons, drops in metres, areas in square metres.
+seconds, forces in newtons, drops in metres, areas in square metres. A Task 3 sheet (one with a
+``variant``) also shows its head size, and its trial table the head force (min/avg/max of the
+cloth's contact force on the head during MAN, a figure beyond the benchmark's).
 """
 
 from __future__ import annotations
@@ -44,11 +46,22 @@ NOT_REPORTED = "not reported"
 IMAGE_KINDS = ("snapshots", "grasps", "forces")
 #: File names embedded as images (any other key of ``sheet["files"][trial]`` naming such files).
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".svg", ".webp")
+#: What a sheet's ``variant`` is (Task 3, the only task with variants: the head size).
+VARIANT_LABEL = "head size"
+#: Measurements of the head force (Task 3), beyond the benchmark's figures.
+HEAD_FORCE_PREFIX = "head_force_"
+HEAD_FORCE_NOTE = (
+    "Head force: norm of the cloth's contact force on the head during MAN (min, avg, max), "
+    "a safety figure clothlab adds beyond the benchmark; F min/avg/max are the end-effector "
+    "forces the benchmark asks for."
+)
 
 
 def title(sheet: dict[str, Any]) -> str:
-    """The report's title: task, object and start configuration."""
+    """The report's title: task, object (Task 3: T-shirt and head size) and start configuration."""
     code = f" {sheet['object_code']}" if sheet.get("object_code") else ""
+    if sheet.get("variant") is not None:
+        code = f", {VARIANT_LABEL} {sheet.get('object_code') or sheet['variant']}"
     return f"{sheet['title']} — {sheet['object']}{code}, start [{sheet['start']}]"
 
 
@@ -58,9 +71,16 @@ def _identity(sheet: dict[str, Any]) -> Section:
     phases = "; ".join(
         f"{segment_name(sheet, i)}: {', '.join(p)}" for i, p in enumerate(sheet["phases"])
     )
+    if sheet.get("variant") is not None:  # the code is the variant's (Task 3: the head's)
+        obj = (
+            ("object", sheet["object"]),
+            (VARIANT_LABEL, sheet["object_code"] or sheet["variant"]),
+        )
+    else:
+        obj = (("object", f"{sheet['object']} {sheet.get('object_code', '')}".strip()),)
     rows = (
         ("task", f"{sheet['title']} (task {sheet['task_number']}, {sheet['task']})"),
-        ("object", f"{sheet['object']} {sheet.get('object_code', '')}".strip()),
+        *obj,
         ("object size (length × width)", f"{size} m"),
         ("table size (length × width × height)", f"{table} m"),
         ("start configuration", f"[{sheet['start']}]"),
@@ -114,6 +134,9 @@ def _trials(sheet: dict[str, Any]) -> Section:
         "Time and quality count for successful segments only."
     )
     blocks: list[Block] = [Text(legend)]
+    found = {k for t in sheet["trials"] for s in t["segments"] for k in s.get("measurements", {})}
+    if any(k.startswith(HEAD_FORCE_PREFIX) for k in found):
+        blocks.append(Text(HEAD_FORCE_NOTE))
     for i in range(len(sheet["phases"])):
         blocks += [Heading(segment_name(sheet, i)), _trial_table(sheet, i)]
     return Section("Trials", tuple(blocks))
@@ -194,10 +217,16 @@ def _assumptions(sheet: dict[str, Any]) -> list[Section]:
     items = tuple(
         f"{a['text']}: {'used' if a['used'] else 'not used'}" for a in sheet["assumptions"]
     )
+    listed = {a["key"] for a in sheet["assumptions"]}
+    items += tuple(  # Task 3's T-shirt position is listed for ft and fd only
+        f"{a.text}: does not apply to [{sheet['start']}]"
+        for a in get_protocol(sheet["task"]).assumptions
+        if a.key not in listed
+    )
     count = sheet["summary"].get("assumptions_count", NA)
     new = tuple(sheet.get("new_assumptions") or ())
     grasps = tuple(
-        f"{label}: (u, v) = ({u:.3f}, {v:.3f}) m"
+        f"{label}: (a, b) = ({u:.3f}, {v:.3f}) of the length and width"
         for label, (u, v) in sheet.get("planned_grasps", {}).items()
     )
     return [

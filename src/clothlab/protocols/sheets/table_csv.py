@@ -1,9 +1,12 @@
 """The score sheet as CSV (``score_sheet.csv``): one row per trial and manipulation segment.
 
-Columns, in order: ``task, object, object_code, start, strategy, trial, seed, segment`` (1-based:
-the spreading, or the fold), ``GR1, GR2, MAN`` (1, 0, blank where the start has no such phase),
-every measurement key of the sheet (drops ``h1`` … ``h6`` [m], or ``area_before_m2``,
-``area_after_m2`` [m²]), ``quality_<key>`` for every quality function (``rotation``,
+Columns, in order: ``task, object, object_code``, ``variant`` (only where the sheet has one:
+Task 3's head size ``sh``/``bh``, whose code ``[sh]``/``[bh]`` is then the ``object_code``),
+``start, strategy, trial, seed, segment`` (1-based: the spreading, or the fold), ``GR1, GR2,
+MAN`` (1, 0, blank where the start has no such phase), every measurement key of the sheet (drops
+``h1`` … ``h6`` [m], ``area_before_m2``, ``area_after_m2`` [m²], or Task 3's
+``head_force_min_N``, ``head_force_avg_N``, ``head_force_max_N`` [N], the cloth's contact force
+on the head during MAN), ``quality_<key>`` for every quality function (``rotation``,
 ``length``, ``width`` as fractions, or ``fold_error_percent`` in percent), ``time_s``,
 ``force_min_N, force_avg_N, force_max_N, force_converged_fraction`` (over all robots),
 ``force_<robot>_{min,avg,max}_N`` and ``force_<robot>_converged_fraction`` per robot,
@@ -31,6 +34,13 @@ def _segments(sheet: dict[str, Any]) -> list[tuple[dict[str, Any], int, dict[str
     return [(t, i, s) for t in sheet["trials"] for i, s in enumerate(t["segments"])]
 
 
+def _identity(sheet: dict[str, Any]) -> tuple[str, ...]:
+    if sheet.get("variant") is None:
+        return _IDENTITY
+    at = _IDENTITY.index("object_code") + 1
+    return (*_IDENTITY[:at], "variant", *_IDENTITY[at:])
+
+
 def columns(sheet: dict[str, Any]) -> list[str]:
     """The CSV header of ``sheet`` (see the module docstring)."""
     segs = [s for _, _, s in _segments(sheet)]
@@ -39,7 +49,7 @@ def columns(sheet: dict[str, Any]) -> list[str]:
     qual = quality_keys({k for s in segs for k in (s.get("quality") or {})})
     robots = sorted({r for s in segs for r in s.get("forces", {})})
     return [
-        *_IDENTITY,
+        *_identity(sheet),
         *PHASES,
         *meas,
         *(f"quality_{k}" for k in qual),
@@ -74,6 +84,8 @@ def rows(sheet: dict[str, Any]) -> list[dict[str, str]]:
             "time_s": seg.get("time_s"),
             "notes": "; ".join(seg.get("notes", ())),
         }
+        if sheet.get("variant") is not None:
+            row["variant"] = sheet["variant"]
         row.update({p: seg["phases"].get(p) for p in PHASES})
         row.update(seg.get("measurements", {}))
         row.update({f"quality_{k}": v for k, v in (seg.get("quality") or {}).items()})

@@ -1,12 +1,15 @@
 """Fill the benchmark's official scoring-sheet template (``score_sheet.xlsx``).
 
 :func:`fill_template` opens the task's template (``ProtocolSpec.template``) and enters the
-trials of one or more score sheets — one per start configuration of the same task — into the
-input cells of their blocks (:mod:`.layout`): the object code, the per-trial 1/0 phase cells
-(blank where the start has no such phase), drops in cm or areas in cm², the time, the force
-min/avg/max where the template has those columns, the six YES/NO assumption cells, the new
-assumptions, the table and cloth dimensions and the planned grasping points. Formula cells are
-never written: the template's own formulas (with their known defects, see
+trials of one or more score sheets — one per start configuration of the same task (Task 3: one
+per start configuration and head size, each head in its half of the block) — into the input
+cells of their blocks (:mod:`.layout`): the object code, the per-trial 1/0 phase cells (blank
+where the start has no such phase), drops in cm or areas in cm², the time, the force
+min/avg/max where the template has those columns, the success rates where the template has
+plain cells for them instead of formulas (Task 3), the YES/NO cell of every assumption that
+applies to the start, the new assumptions, the table and cloth dimensions where the template has
+such cells and the planned grasping points (per trial where it has a column for them). Formula
+cells are never written: the template's own formulas (with their known defects, see
 ``docs/score-sheets.md``) are recomputed by the spreadsheet program when the file is opened.
 The score sheet's JSON and HTML summaries are authoritative, not the workbook's summary cells.
 """
@@ -20,7 +23,7 @@ from typing import Any
 
 from clothlab.errors import ConfigError
 from clothlab.platform.atomic import atomic_write
-from clothlab.protocols.sheets.layout import TemplateLayout, get_layout
+from clothlab.protocols.sheets.layout import TemplateLayout, get_layout, shift_column
 from clothlab.protocols.tasks import ProtocolSpec, get_protocol
 
 
@@ -33,9 +36,17 @@ def _check_sheets(sheets: list[dict[str, Any]], layout: TemplateLayout) -> None:
     tasks = sorted({s["task"] for s in sheets})
     if len(tasks) != 1:
         raise ConfigError(f"one workbook holds one task; these sheets are of {', '.join(tasks)}")
-    starts = [s["start"] for s in sheets]
-    if len(set(starts)) != len(starts):
-        raise ConfigError(f"one sheet per start configuration in a workbook, got {starts}")
+    for s in sheets:
+        if s.get("object_code", "") not in layout.codes:
+            raise ConfigError(
+                f"the template has no object {s.get('object_code')!r}; "
+                f"it has {', '.join(layout.codes)}"
+            )
+    blocks = [(s["start"], layout.column_offset(s.get("object_code", ""))) for s in sheets]
+    if len(set(blocks)) != len(blocks):
+        got = ", ".join(f"[{s['start']}] {s.get('object_code', '')}".strip() for s in sheets)
+        per = " and object code" if layout.column_offsets else ""
+        raise ConfigError(f"one sheet per start configuration{per} in a workbook, got {got}")
     for s in sheets:
         if s["start"] not in layout.first_row:
             raise ConfigError(
@@ -50,11 +61,6 @@ def _check_sheets(sheets: list[dict[str, Any]], layout: TemplateLayout) -> None:
             )
         if any(len(t["segments"]) > len(layout.folds) for t in s["trials"]):
             raise ConfigError(f"the template scores at most {len(layout.folds)} segments")
-        if s.get("object_code", "") not in layout.cloth_dims:
-            raise ConfigError(
-                f"the template has no object {s.get('object_code')!r}; "
-                f"it has {', '.join(layout.cloth_dims)}"
-            )
 
 
 def _put_once(values: dict[str, Any], cell: str, value: Any, what: str) -> None:
@@ -66,21 +72,33 @@ def _put_once(values: dict[str, Any], cell: str, value: Any, what: str) -> None:
 def _grasps_line(sheet: dict[str, Any]) -> str:
     points = sheet["planned_grasps"].items()
     return f"[{sheet['start']}] " + "; ".join(
-        f"{k} (u, v) = ({u:.3f}, {v:.3f}) m" for k, (u, v) in points
+        f"{k} (a, b) = ({u:.3f}, {v:.3f})" for k, (u, v) in points
     )
+
+
+def _trial_grasps(points: dict[str, Any]) -> str:
+    """One trial's planned grasping points, as text.
+
+    They are fractions of the cloth's length and width from its ``-u-v`` corner
+    (:meth:`clothlab.protocols.strategy.Strategy.planned_grasps`), so no unit is written.
+    """
+    return "; ".join(f"{k} (a, b) = ({u:.3f}, {v:.3f})" for k, (u, v) in points.items())
 
 
 def _header_values(layout: TemplateLayout, sheets: list[dict[str, Any]]) -> dict[str, Any]:
     values: dict[str, Any] = {}
     for s in sheets:
-        dims = [("cloth", layout.cloth_dims[s.get("object_code", "")], s["object_size_m"])]
+        dims = []
+        cloth = layout.cloth_dims.get(s.get("object_code", ""))
+        if cloth is not None:
+            dims.append(("cloth", cloth, s["object_size_m"]))
         if layout.table_dims is not None:
             dims.append(("table", layout.table_dims, s["table_size_m"]))
         for what, cells, size in dims:
             for side, cell, v in zip(("length", "width"), cells, size, strict=False):
                 _put_once(values, cell, round(v * layout.length_per_m, 6), f"{what} {side}")
     lines = [_grasps_line(s) for s in sheets if s.get("planned_grasps")]
-    if lines:
+    if lines and layout.grasps_cell is not None:
         values[layout.grasps_cell] = "\n".join(lines)
     return values
 
@@ -101,6 +119,7 @@ def _segment_values(layout: TemplateLayout, row: int, seg: dict[str, Any], fold:
 
 
 def _block_values(layout: TemplateLayout, sheet: dict[str, Any]) -> dict[str, Any]:
+    layout = layout.for_code(sheet.get("object_code", ""))  # its half of the block, if halved
     first = layout.first_row[sheet["start"]]
     values: dict[str, Any] = {}
     if layout.object_cell is not None:
@@ -109,6 +128,13 @@ def _block_values(layout: TemplateLayout, sheet: dict[str, Any]) -> dict[str, An
     for i, trial in enumerate(sheet["trials"]):
         for fold, seg in enumerate(trial["segments"]):
             values.update(_segment_values(layout, first + i, seg, fold))
+        points = trial.get("planned_grasps") or sheet.get("planned_grasps")
+        if layout.grasps_column is not None and points:
+            values[f"{layout.grasps_column}{first + i}"] = _trial_grasps(points)
+    if layout.rates_row is not None:  # plain cells in the template, not formulas
+        for cols, seg in zip(layout.folds, sheet["summary"]["segments"], strict=False):
+            for phase, col in cols.phases.items():
+                values[f"{col}{first + layout.rates_row}"] = seg["success_rate"].get(phase)
     for a in sheet["assumptions"]:
         col, offset = layout.assumptions[a["key"]]
         values[f"{col}{first + offset}"] = "YES" if a["used"] else "NO"
@@ -127,8 +153,9 @@ def cell_values(sheets: list[dict[str, Any]]) -> dict[str, Any]:
     their top-left cell.
 
     Raises:
-        ConfigError: The sheets are of different tasks, repeat a start configuration, hold more
-            trials or segments than the template has rows, or disagree on dimensions.
+        ConfigError: The sheets are of different tasks, repeat a start configuration (Task 3: a
+            start configuration and head size), name an object the template does not take, hold
+            more trials or segments than the template has rows, or disagree on dimensions.
     """
     if not sheets:
         raise ConfigError("fill_template needs at least one score sheet")
@@ -141,21 +168,23 @@ def cell_values(sheets: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def _check_template(ws: Any, layout: TemplateLayout, spec: ProtocolSpec) -> None:
-    from openpyxl.utils import column_index_from_string, get_column_letter
-
+    """Refuse a template whose labels are not where the layout expects them (in every half)."""
     texts = {a.key: a.text for a in spec.assumptions}
-    for start, row in layout.first_row.items():
-        label = str(ws[f"{layout.label_column}{row}"].value or "").strip()
-        if label != f"[{start}]":
-            raise ConfigError(f"{spec.template}: expected [{start}] at A{row}, found {label!r}")
-        for key, (col, offset) in layout.assumptions.items():
-            left = get_column_letter(column_index_from_string(col) - 1)
-            found = str(ws[f"{left}{row + offset}"].value or "").strip()
-            if found.casefold() != texts[key].casefold():
-                raise ConfigError(
-                    f"{spec.template}: expected {texts[key]!r} at "
-                    f"{left}{row + offset}, found {found!r}"
-                )
+    halves = [(c, layout.for_code(c)) for c in layout.column_offsets] or [("", layout)]
+    for code, half in halves:
+        for start, row in half.first_row.items():
+            _expect(ws, spec, f"{half.label_column}{row}", f"[{start}]")
+            if code and half.object_cell is not None:
+                col, offset = half.object_cell
+                _expect(ws, spec, f"{col}{row + offset}", code)
+            for key, (col, offset) in half.assumptions.items():
+                _expect(ws, spec, f"{shift_column(col, -1)}{row + offset}", texts[key])
+
+
+def _expect(ws: Any, spec: ProtocolSpec, coord: str, text: str) -> None:
+    found = str(ws[coord].value or "").strip()
+    if found.casefold() != text.casefold():
+        raise ConfigError(f"{spec.template}: expected {text!r} at {coord}, found {found!r}")
 
 
 def _write(ws: Any, values: dict[str, Any]) -> None:
@@ -191,7 +220,8 @@ def fill_template(sheets: list[dict[str, Any]], out_path: str | os.PathLike[str]
 
     Args:
         sheets: Score sheets of one task (from :func:`clothlab.protocols.sheet.build_sheet`),
-            at most one per start configuration; each goes into its start's block.
+            at most one per start configuration (Task 3: per start configuration and head
+            size); each goes into its start's block (Task 3: its head's half of the block).
         out_path: Final path of the workbook, conventionally ``score_sheet.xlsx``.
 
     Returns:

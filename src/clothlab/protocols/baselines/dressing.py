@@ -1,0 +1,265 @@
+"""Baseline Task 3: two Pandas pull a T-shirt's neck hole over the head, guided by the top view.
+
+The paper's dressing baseline (SPEC §6, and its comments to the benchmark) moves the two end
+effectors as a team — a centroid and a formation — and this counterpart follows its steps:
+
+1. **Pre-position.** The team carries the shirt over the head's known position, the hem clear
+   of the crown, the collar held open between the hands (the formation).
+2. **Contact.** It moves down until the end-effector forces (estimated from the joint torques,
+   as on the real Pandas) change by ``contact_force_n`` — the shirt met the head — or the
+   collar reaches the crown.
+3. **Dressing.** The top camera sees the head (its colour and position are known) through the
+   neck opening; the head's circle is split in two halves along the formation and the free
+   (visible) area of each is measured. The centroid moves towards the half with less free area
+   (which centres the opening on the head), with small random wiggles in x, z and about z, a
+   little lower each step; the formation closes a little each step and, at its narrowest,
+   stretches back open. When both halves show more than ``free_fraction`` of their area free,
+   the team moves down, wiggling, to the lowest height its hands can reach without touching
+   the head (computed from the head's known shape), and lets go; the shirt slides the rest of
+   the way down under its weight.
+4. **Restart.** An end-effector force above ``force_limit_n``, or a dressing step that runs out
+   of time, sends the team back to the pre-position to start again from 2 (up to
+   ``attempts`` times).
+
+Grasps: the shirt is held at its collar's two neck points, where the collar meets the shoulder
+seams (the paper's grasps were on the collar, the first near a shoulder seam). The formation runs
+along x between the robots; the hands point down, lean ``tilt_rad`` outwards (wrists away from
+the head) and close their fingers across the formation, so the hands' bodies stay off the head
+while the fingers pass beside it. pg2 starts so (the user's pre-grasp); pg1 holds the left neck
+point, and GR2 takes the right one from a pre-defined pose relative to the holding hand (blind,
+as the paper's pre-defined grasp poses; it may fail). cr, ft and fd are not attempted.
+
+Assumptions: head position, colour and shape, the T-shirt's colour and dimensions, no change of
+illumination (6 of 6 for pg2 and pg1). Parameters are hand-tuned on the coarse preset.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from typing import ClassVar
+
+import numpy as np
+
+from clothlab.errors import ClothlabError
+from clothlab.protocols.setup import TrialSetupCfg
+from clothlab.protocols.strategy import Strategy, TrialRun
+from clothlab.robots.ik import Pose
+from clothlab.robots.motion import leaning_down_pose as team_pose
+
+#: The Panda hand's collision capsule (the primitive model): its centre this far above the tool
+#: centre point along the tool axis [m], and its radius [m] (checked against the model by a test).
+HAND_CAPSULE_OFFSET_M = 0.0734
+HAND_CAPSULE_RADIUS_M = 0.05
+#: Half-thickness of the fingers across the formation, at the tool centre point [m].
+FINGER_HALF_WIDTH_M = 0.012
+_Z = np.array([0.0, 0.0, 1.0])
+
+
+class StrategyDressing(Strategy):
+    """The Task 3 baseline (see the module docstring)."""
+
+    name = "dressing"
+    description = "Task 3 baseline: Panda pair, team motion guided by the head's free area"
+    team = "panda-pair-dressing"
+    supports: ClassVar[dict[str, tuple[str, ...]]] = {"dressing": ("pg2", "pg1")}
+    assumptions = frozenset({"head_position", "head_color", "head_shape", "cloth_color",
+                             "cloth_dimensions", "illumination"})  # fmt: skip
+    stretch = 1.05
+    """Formation: the hands hold the neck points this many times the neck width A apart ..."""
+    stretch_min = 0.90
+    """... which closes by ``stretch_step`` per dressing step down to this, then re-opens [-]."""
+    stretch_step = 0.02
+    tilt_rad = 0.5
+    """The hands lean this far from vertical, wrists outwards, keeping the hands' bodies off the
+    head while the fingers pass beside it [rad]."""
+    hover_margin_m = 0.02
+    """Pre-position: the hem this far above the crown [m]."""
+    contact_force_n = 0.2
+    """A change of either estimated end-effector force's vertical part by this much (the head
+    taking some of the shirt's 0.9 N weight) means contact [N]."""
+    force_limit_n = 15.0
+    """An estimated end-effector force above this restarts the attempt [N]."""
+    free_fraction = 0.25
+    """Go down when both halves of the head's circle show this fraction free [-]."""
+    step_down_m = 0.01
+    """Each dressing step lowers the team by this much [m] ..."""
+    centre_gain_m = 0.03
+    """... and moves it by this much times the halves' free-area difference (a fraction) [m]."""
+    wiggle_m = 0.004
+    """Standard deviation of the random wiggle in x and z [m] ..."""
+    wiggle_yaw_rad = 0.06
+    """... and about z [rad]."""
+    dressing_steps = 14
+    """Most dressing steps of one attempt (its time limit) [-]."""
+    attempts = 3
+    """Attempts before giving up [-]."""
+    step_s = 0.15
+    """Pause after each step, sensing [s]."""
+    clearance_m = 0.012
+    """The hands stay this far from the head's surface [m]."""
+    release_wait_s = 1.5
+    """After letting go, the shirt falls this long before MAN ends [s]."""
+
+    setup = TrialSetupCfg(hold_centre_xy_m=(0.0, -0.28), hold_clearance_m=0.06, lean_rad=0.5)
+    """pg1/pg2: the collar's neck points (where it meets the shoulder seams) are held, the shirt
+    hanging between the robots and the head."""
+
+    def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
+        """The collar's two neck points (fractions of the flat shirt's width and height)."""
+        return {"left neck point": (0.40, 1.0), "right neck point": (0.60, 1.0)}
+
+    def run(self, trial: TrialRun) -> None:
+        """GR2 (pg1), then MAN; stops at the first phase it cannot do."""
+        head, shirt = trial.knowledge.head(), trial.knowledge.garment()
+        rng = trial.episode.spawn_rng()
+        self._last_forces = None
+        if trial.start == "pg1" and not self._second_collar(trial, shirt):
+            return
+        table_z = trial.episode.world.cfg.table.height_m
+        with trial.phase("MAN", 0):
+            hover = self._hover_height(head, shirt, table_z)
+            for attempt in range(self.attempts):
+                trial.episode.event("dressing_attempt", attempt=attempt + 1)
+                if self._attempt(trial, head, table_z, hover, rng):
+                    break
+            self._release(trial)
+
+    # -- the team -------------------------------------------------------------------------------
+
+    def _hover_height(self, head, shirt, table_z: float) -> float:
+        crown = head.planes(table_z)["crown"]
+        return crown + shirt.length_m - shirt.back_drop_m + self.hover_margin_m
+
+    def _formation(self, centre, opening: float, yaw: float) -> dict[str, Pose]:
+        """Hand poses: the left robot's hand at the formation's −x end, the right's at +x."""
+        axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])  # the formation axis (+x at yaw 0)
+        c = np.asarray(centre, dtype=float)
+        return {
+            "left": team_pose(c - 0.5 * opening * axis, axis, self.tilt_rad),
+            "right": team_pose(c + 0.5 * opening * axis, -axis, self.tilt_rad),
+        }
+
+    def _go(self, trial: TrialRun, centre, opening: float, yaw: float) -> None:
+        trial.episode.move(self._formation(centre, opening, yaw))
+
+    def _forces(self, trial: TrialRun) -> dict[str, np.ndarray]:
+        """The estimated end-effector forces, the last ones that were measurements."""
+        obs = trial.observe()
+        if obs.forces_converged or self._last_forces is None:
+            self._last_forces = obs.ee_force_world_N or obs.wrist_force_world_N
+        return self._last_forces
+
+    def _too_strong(self, trial: TrialRun) -> bool:
+        return any(np.linalg.norm(f) > self.force_limit_n for f in self._forces(trial).values())
+
+    def _lowest(self, head, table_z: float, centre_xy, opening: float) -> float:
+        """The lowest tool height at which neither hand comes within ``clearance_m`` of the head."""
+        from clothlab.platform.head_scene import head_distance
+
+        crown = head.planes(table_z)["crown"]
+        zs = np.arange(crown + 0.10, table_z, -0.005)
+        lean = HAND_CAPSULE_OFFSET_M * np.array([np.sin(self.tilt_rad), 0.0, np.cos(self.tilt_rad)])
+        for z in zs:
+            for side in (-1.0, 1.0):
+                tcp = np.array([centre_xy[0] + 0.5 * side * opening, centre_xy[1], z])
+                capsule = tcp + lean * [side, 1.0, 1.0]
+                d_hand = head_distance(head, table_z, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
+                d_tip = head_distance(head, table_z, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
+                if min(d_hand, d_tip) < self.clearance_m:
+                    return float(z + 0.005)
+        return float(zs[-1])
+
+    def _attempt(self, trial: TrialRun, head, table_z: float, hover: float, rng) -> bool:
+        """One attempt from the pre-position; True when the team got down past the head."""
+        shirt = trial.knowledge.garment()
+        hx, hy = head.xy_m
+        crown = head.planes(table_z)["crown"]
+        wide = self.stretch * shirt.neck_width_m
+        centre, opening, yaw = np.array([hx, hy, hover]), wide, 0.0
+        self._go(trial, centre, opening, yaw)
+        trial.episode.wait(self.step_s)
+        base = {m: f.copy() for m, f in self._forces(trial).items()}
+        ring = crown + 0.5 * shirt.front_drop_m  # the hands' height with the ring at the crown
+        touched = False
+        while centre[2] > ring + 1e-6:  # 2. down: the head meets the hem, rises in the shirt
+            centre[2] = max(centre[2] - 0.02, ring)
+            self._go(trial, centre, opening, yaw)
+            trial.episode.wait(self.step_s)  # read the forces at rest, not while moving
+            f = self._forces(trial)
+            if not touched and any(abs(f[m][2] - base[m][2]) > self.contact_force_n for m in f):
+                trial.episode.event("head_contact", z_m=float(centre[2]))
+                touched = True
+            if self._too_strong(trial):
+                trial.episode.event("dressing_restart", reason="force")
+                return False
+        floor = self._lowest(head, table_z, (hx, hy), wide)
+        for _ in range(self.dressing_steps):  # 3. centre the opening on the head
+            if self._too_strong(trial):
+                trial.episode.event("dressing_restart", reason="force")
+                return False
+            left, right = self._free_halves(trial, head, yaw)
+            if min(left, right) >= self.free_fraction:
+                trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
+                break
+            shift = self.centre_gain_m * (left - right)  # towards the half with less free area
+            wiggle = rng.normal(0.0, self.wiggle_m, 2)
+            centre[1] = np.clip(centre[1] - shift + wiggle[0], hy - 0.03, hy + 0.03)
+            centre[2] = max(centre[2] - self.step_down_m + wiggle[1], floor)
+            yaw = float(np.clip(yaw + rng.normal(0.0, self.wiggle_yaw_rad), -0.2, 0.2))
+            opening -= self.stretch_step * shirt.neck_width_m
+            if opening < self.stretch_min * shirt.neck_width_m:
+                opening = wide
+            self._go(trial, centre, opening, yaw)
+            trial.episode.wait(self.step_s)
+        else:
+            trial.episode.event("dressing_restart", reason="time")
+            return False
+        centre[:2] = (hx, hy)  # 4. down past the head, wiggling
+        while centre[2] > floor + 1e-6:
+            if self._too_strong(trial):
+                trial.episode.event("dressing_restart", reason="force")
+                return False
+            centre[2] = max(centre[2] - 0.02, floor)
+            yaw = float(rng.normal(0.0, 0.5 * self.wiggle_yaw_rad))
+            wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
+            self._go(trial, centre + wiggle, wide, yaw)
+        return True
+
+    def _free_halves(self, trial: TrialRun, head, yaw: float) -> tuple[float, float]:
+        from clothlab.protocols.baselines.vision import head_free_halves
+
+        return head_free_halves(trial.observe(), head.xy_m, head.head.radius_m, yaw + np.pi / 2)
+
+    def _release(self, trial: TrialRun) -> None:
+        """Let go, lift the hands out of the way, let the shirt fall."""
+        ep = trial.episode
+        for m in ("left", "right"):
+            if ep.hands[m].closed:
+                ep.open(m)
+        obs = trial.observe()
+        out = {"left": -1.0, "right": 1.0}
+        up = {m: team_pose(p + 0.10 * _Z + 0.05 * out[m] * np.array([1.0, 0, 0]),
+                           np.array([-out[m], 0.0, 0.0]), self.tilt_rad)
+              for m, p in obs.tool_positions_m.items()}  # fmt: skip
+        with contextlib.suppress(ClothlabError):  # else the hands stay; the shirt is free anyway
+            ep.move(up)
+        ep.wait(self.release_wait_s)
+
+    # -- pg1 --------------------------------------------------------------------------------------
+
+    def _second_collar(self, trial: TrialRun, shirt) -> bool:
+        """GR2: the right hand pinches the right neck point from a pre-defined pose (blind)."""
+        with trial.phase("GR2", 0):
+            held = trial.observe().tool_positions_m["left"]
+            # hung from the left neck point, the collar falls away below it towards +x: the
+            # right neck point hangs about the neck width down and a third of it across
+            target = held + np.array([0.35 * shirt.neck_width_m, 0.0, -0.9 * shirt.neck_width_m])
+            try:
+                trial.episode.move({"right": team_pose(target + 0.06 * _Z, [-1.0, 0, 0], 0.0)})
+                trial.episode.move({"right": team_pose(target, [-1.0, 0, 0], 0.0)})
+            except ClothlabError as error:
+                trial.episode.event("unreachable", phase="GR2", segment=0, error=str(error))
+                return False
+            if not trial.episode.close("right"):
+                return False
+        return True

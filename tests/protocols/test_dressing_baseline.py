@@ -1,0 +1,71 @@
+"""The Task 3 baseline: its hand geometry, its vision, and one pg2 trial per head end to end."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+
+def test_the_hand_geometry_the_baseline_plans_with_is_the_models():
+    from clothlab.protocols.baselines.dressing import (
+        HAND_CAPSULE_OFFSET_M,
+        HAND_CAPSULE_RADIUS_M,
+    )
+    from clothlab.robots.mjcf import build_team_model
+
+    team = build_team_model("panda-pair-dressing")
+    m, mem = team.model, team.members["left"]
+    capsules = [g for g in mem.gripper_geoms if m.geom_type[g] == 3]  # the hand's capsule
+    assert len(capsules) == 1
+    g = capsules[0]
+    assert m.geom_size[g][0] == pytest.approx(HAND_CAPSULE_RADIUS_M)
+    import mujoco
+
+    d = team.data
+    d.qpos[:] = team.home_qpos()
+    mujoco.mj_kinematics(m, d)
+    tcp = d.site(mem.ee_site).xpos
+    axis = d.site(mem.ee_site).xmat.reshape(3, 3)[:, 2]
+    along = (d.geom_xpos[g] - tcp) @ -axis  # from the tool centre point back up the tool axis
+    assert along == pytest.approx(HAND_CAPSULE_OFFSET_M, abs=2e-3)
+
+
+def test_the_free_halves_of_the_head_are_read_from_the_picture():
+    from clothlab.platform.head_scene import HEAD_BGR
+    from clothlab.protocols.baselines.vision import head_free_halves
+    from clothlab.protocols.strategy import Observation
+
+    mpp, img = 0.002, np.full((200, 200, 3), 235, np.uint8)
+    origin = (-0.2, 0.2)  # pixel (0, 0) at x = -0.2, y = 0.2: the head at the centre
+    rows, cols = np.mgrid[0:200, 0:200]
+    x, y = origin[0] + (cols + 0.5) * mpp, origin[1] - (rows + 0.5) * mpp
+    disc = x**2 + y**2 < 0.05**2
+    img[disc] = HEAD_BGR
+    img[disc & (x < 0)] = (200, 130, 50)  # cloth covers the left half
+    obs = Observation(0.0, img, mpp, origin, {}, {}, {})
+    left, right = head_free_halves(obs, (0.0, 0.0), 0.05, 0.0)
+    assert left == pytest.approx(0.0) and right == pytest.approx(1.0)
+    front, back = head_free_halves(obs, (0.0, 0.0), 0.05, np.pi / 2)
+    assert front == pytest.approx(0.5, abs=0.03) and back == pytest.approx(0.5, abs=0.03)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("head", ["sh", "bh"])
+def test_one_pg2_trial_per_head_runs_end_to_end(head, tmp_path, capsys):
+    from clothlab.cli.main import main
+
+    args = ["protocol", "run", "dressing", "--head", head, "--start", "pg2", "--tshirt", "hm-s",
+            "--trials", "1", "--quiet", "--out", str(tmp_path)]  # fmt: skip
+    assert main(args) == 0
+    sheet = json.loads((tmp_path / "score_sheet.json").read_text())
+    assert sheet["object_code"] == f"[{head}]" and sheet["variant"] == head
+    seg = sheet["trials"][0]["segments"][0]
+    assert seg["phases"]["MAN"] in (0, 1) and seg["phases"]["GR1"] is None
+    assert any("neck ring" in n for n in seg["notes"])  # the judge's dressing state
+    assert set(seg["forces"]) == {"left", "right"}  # the joint-torque estimates during MAN
+    head_max = seg["measurements"]["head_force_max_N"]
+    assert head_max is not None and head_max > 0.0  # the shirt touched the head
+    assert (tmp_path / "score_sheet.xlsx").exists()
+    assert sheet["published"]["time_s"] is not None  # Table C.2's row for the comparison
