@@ -189,13 +189,22 @@ def head_obstacles(placement: HeadPlacementCfg, table_height_m: float) -> tuple:
     return tuple(out)
 
 
-def robot_head_clearance(team_model, qpos: np.ndarray, margin_m: float = 0.05) -> tuple[float, str]:
+def head_geoms(team_model) -> list[int]:
+    """Geom ids of the head's obstacles in a team model (empty if it has none)."""
+    return [team_model.model.geom(n).id for n in HEAD_SHAPES if _has_geom(team_model.model, n)]
+
+
+def robot_head_clearance(
+    team_model, qpos: np.ndarray, margin_m: float = 0.05, heads: list[int] | None = None
+) -> tuple[float, str]:
     """Smallest distance between any robot collision geom and the head's obstacles.
 
     Args:
         team_model: A :class:`~clothlab.robots.mjcf.TeamModel` built with :func:`head_obstacles`.
         qpos: The team's joint positions.
         margin_m: Distances beyond this are reported as this [m].
+        heads: The head's geom ids (:func:`head_geoms`), looked up once by a caller that asks
+            every frame; looked up here if not given.
 
     Returns:
         ``(distance [m], member prefix)`` of the closest pair (``""`` when all are beyond
@@ -206,7 +215,7 @@ def robot_head_clearance(team_model, qpos: np.ndarray, margin_m: float = 0.05) -
     m, d = team_model.model, team_model.data
     d.qpos[:] = qpos
     mujoco.mj_kinematics(m, d)
-    heads = [m.geom(n).id for n in HEAD_SHAPES if _has_geom(m, n)]
+    heads = head_geoms(team_model) if heads is None else heads
     best, who = margin_m, ""
     fromto = np.zeros(6)
     for prefix, mem in team_model.members.items():

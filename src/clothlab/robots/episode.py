@@ -92,6 +92,7 @@ class Episode:
         self.head = world.cfg.head
         self._head_reach = 1.5 * world.cfg.resolved_material.thickness_m
         self.head_clearance_m = np.inf  # the robots' smallest distance to the head so far
+        self._head_geoms: list[int] | None = None
         for prefix in world.robots:
             q = motion.arm_q(prefix)
             self._pose(prefix, (q, np.zeros_like(q), np.zeros_like(q)))
@@ -199,12 +200,14 @@ class Episode:
         """Record the robots' clearance to the head; an event when a robot touches it."""
         if self.head is None or not self.state:
             return
-        from clothlab.platform.head_scene import robot_head_clearance
+        from clothlab.platform.head_scene import head_geoms, robot_head_clearance
 
         team, q = self.motion.team, self.motion.qpos.copy()
+        if self._head_geoms is None:  # looked up once, not every frame
+            self._head_geoms = head_geoms(team)
         for prefix, (arm_q, _, _) in self.state.items():
             q[list(team.member(prefix).arm_qpos)] = arm_q
-        clearance, who = robot_head_clearance(team, q)
+        clearance, who = robot_head_clearance(team, q, heads=self._head_geoms)
         if clearance <= 0.0 and self.head_clearance_m > 0.0:
             self.event("head_collision", member=who, distance_m=clearance)
         self.head_clearance_m = min(self.head_clearance_m, clearance)
