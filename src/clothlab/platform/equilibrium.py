@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from clothlab.errors import ConfigError
 from clothlab.platform.engine import import_newton
 from clothlab.platform.springs import SpringSet
 from clothlab.platform.stiffness import StiffnessFD
@@ -103,6 +104,23 @@ class EquilibriumCfg:
     centroid is below this too [N·m]: the force balance alone misses residuals that cancel in
     sum but turn the cloth (measured: a strip twisted 90° read torques 7 % apart at its two
     ends with its force balance closed)."""
+    precision: str = "float32"
+    """``float32``: Newton's own force kernels, a finite-difference stiffness and residual-norm
+    steps (fast, with a force floor of ~1e-3 N per element on stiff cloth); ``float64``: the
+    same energies in float64 with exact element Hessians (:mod:`clothlab.platform.elastic64`),
+    minimised by Levenberg–Marquardt Newton steps with a line search on the potential energy —
+    for stiff textiles, whose soft (shear, bending, wrinkling) modes the float32 stiffness
+    cannot resolve and whose residual norm misleads: measured on a woven strip twisted 90°,
+    residual-norm steps climbed the energy towards a saddle and stalled at 1 N, energy steps
+    converged to 5e-9 N in 45 iterations."""
+    reaction_tolerance_n: float | None = None
+    """``float64`` only. If set, a solve is converged only when the full Newton step from its
+    final state — the first-order distance to the equilibrium, by the exact stiffness — would
+    change no held group's force by more than this [N] (nor its torque by more than
+    ``moment_tolerance_nm``, if set). The force and moment balances are sums, which residuals
+    of opposite sign pass unseen (measured: a twisted strip with both balances closed had
+    0.37 N left on single vertices); this test bounds the error of the readings themselves,
+    and lets a solve stop where only soft modes that load no grip are still settling."""
     stall_iterations: int = 16
     """Stop when this many iterations in a row have not lowered the residual norm by 1 % below
     its best [-]: the float32 floor was reached and more iterations only cost time (measured on
@@ -120,6 +138,10 @@ class EquilibriumCfg:
         require_range("reject damping", self.reject_damping, 1.0, 1e6)
         require_range("reject shrink", self.reject_shrink, 1e-3, 1.0)
         require_positive("support distance", self.support_distance_m)
+        if self.precision not in ("float32", "float64"):
+            raise ConfigError(
+                f"equilibrium precision must be 'float32' or 'float64', got {self.precision!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -175,6 +197,11 @@ class EquilibriumSolver:
         self._n = world.particle_count
         self._stiffness = StiffnessFD(m, world.device, self.cfg.fd_step_m, world.clock.physics_dt_s)
         self._springs = SpringSet(m, m.particle_count - self._n, self._n)
+        self._exact = None
+        if self.cfg.precision == "float64":
+            from clothlab.platform.elastic64 import Elastic64
+
+            self._exact = Elastic64(m, self._n)
         self._jac = None  # (positions, stiffness) of the last assembly
         self._pos = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
         self._out = wp.zeros(self._n, dtype=wp.vec3, device=world.device)
@@ -184,9 +211,14 @@ class EquilibriumSolver:
         self._last = None  # (fixed mask, equilibrium, simulated positions, converged) of the last
         self._lu = None
         self._lu_damping = None
+        self._groups_now: dict[str, np.ndarray] = {}
+        self._settled_last = True  # the reaction test of the last float64 iteration
 
     def elastic_forces(self, positions: np.ndarray) -> np.ndarray:
         """``(N, 3)`` elastic (membrane, bending, springs) forces on every vertex [N]."""
+        if self._exact is not None:
+            f = self._exact.forces(positions)
+            return f + self._springs.forces(positions) if self._springs.count else f
         m = self.world.model
         self._pos.assign(positions.astype(np.float32))
         wp.launch(
@@ -216,17 +248,29 @@ class EquilibriumSolver:
         )
         return np.flatnonzero(on_top | (positions[:, 2] <= reach))
 
-    def stiffness(self, positions: np.ndarray):
-        """Sparse ``(3N, 3N)`` Jacobian ``∂f/∂x`` of the elastic forces, by central differences.
+    def stiffness(self, positions: np.ndarray, projected: bool | None = None):
+        """Sparse ``(3N, 3N)`` Jacobian ``∂f/∂x`` of the elastic forces.
+
+        Args:
+            positions: ``(N, 3)`` positions [m].
+            projected: Element Hessians clamped to semi-definite; default ``cfg.projected``.
 
         The last assembly is kept: asking again at the same positions (a rejected step that
         only raises the damping, a new friction pass) costs nothing.
         """
-        if self._jac is None or not np.array_equal(self._jac[0], positions):
-            jac = self._stiffness(positions, self.cfg.projected)
+        projected = self.cfg.projected if projected is None else projected
+        if (
+            self._jac is None
+            or self._jac[2] != projected
+            or not np.array_equal(self._jac[0], positions)
+        ):
+            if self._exact is not None:
+                jac = self._exact.stiffness(positions, projected)
+            else:
+                jac = self._stiffness(positions, projected)
             if self._springs.count:
-                jac = jac + self._springs.stiffness(positions, self.cfg.projected)
-            self._jac = (positions.copy(), jac)
+                jac = jac + self._springs.stiffness(positions, projected)
+            self._jac = (positions.copy(), jac, projected)
         return self._jac[1]
 
     def solve(
@@ -289,6 +333,7 @@ class EquilibriumSolver:
         reuse = warm and np.array_equal(self._last[0], fixed)
         x = np.where(fixed, x_sim, self._last[1] + (x_sim - self._last[2])) if warm else x_sim
         passes = self.cfg.friction_passes if len(sup) or contact_n else 1
+        self._groups_now, self._settled_last = groups, True
         for _ in range(passes):
             x, r, it, balance = self._converge(x, fixed, external + friction, reuse)
             if contact_n and balance > 10.0 * self.cfg.balance_tolerance * self._weight_N:
@@ -297,13 +342,20 @@ class EquilibriumSolver:
             if not self._let_go(groups, contact_n, r, fixed) and not slid:
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
-        converged = self._closed(balance, x, r, fixed)
+        converged = self._closed(balance, x, r, fixed, self._settled_last)
         self._last = (fixed.copy(), x, x_sim, converged)
         eq = self._result(x, x_sim, r, friction, groups, fixed, balance, self._weight_N, it)
         return eq if eq.converged == converged else dataclasses.replace(eq, converged=converged)
 
-    def _closed(self, balance: float, x: np.ndarray, r: np.ndarray, fixed: np.ndarray) -> bool:
-        """The convergence test: the force balance and, if asked, the moment balance."""
+    def _closed(
+        self, balance: float, x: np.ndarray, r: np.ndarray, fixed: np.ndarray, settled=True
+    ) -> bool:
+        """The convergence test: the force balance and, if asked, the moment balance.
+
+        ``settled`` is the reaction test of ``reaction_tolerance_n`` (float64 solves).
+        """
+        if not settled:
+            return False
         if balance > self.cfg.balance_tolerance * self._weight_N:
             return False
         if self.cfg.moment_tolerance_nm is None:
@@ -313,6 +365,108 @@ class EquilibriumSolver:
         return float(np.linalg.norm(moment)) <= self.cfg.moment_tolerance_nm
 
     def _converge(self, x, fixed, external, reuse):
+        if self._exact is not None:
+            return self._minimise(x, fixed, external)
+        return self._converge_residual(x, fixed, external, reuse)
+
+    def _potential(self, x: np.ndarray, external: np.ndarray) -> float:
+        """Elastic energy minus the work of the (constant) external forces [J]."""
+        return self._exact.energy(x) + self._springs.energy(x) - float((external * x).sum())
+
+    def _minimise(self, x, fixed, external):
+        """Levenberg–Marquardt Newton steps with an Armijo line search on the potential energy.
+
+        The external forces of one solve (gravity, inertia, drag, friction of a pass) are
+        constant, so the equilibrium is a stationary point of the potential
+        ``Π = E(x) − f_ext · x``; steps must lower ``Π``, which keeps them off saddles. The
+        exact stiffness is used while it gives descent; a factorisation that fails, or a
+        direction that does not descend, raises the damping ``λ`` (towards gradient steps);
+        a full step lowers it. Near a regular minimum this is Newton's method: quadratic.
+        """
+        from scipy import sparse
+        from scipy.sparse.linalg import splu
+
+        free = ~fixed.ravel()
+        r = self.elastic_forces(x) + external
+        pot = self._potential(x, external)
+        lam, best, since_best = 0.0, _norm(r, fixed), 0
+        for it in range(self.cfg.iterations + 1):
+            balance = float(np.linalg.norm(np.where(fixed, 0.0, r).sum(axis=0)))
+            stiff = self.stiffness(x, projected=False)
+            hess = -stiff[free][:, free]
+            g = r.ravel()[free]  # −∇Π
+            d = None
+            try:
+                d = splu(hess.tocsc()).solve(g)  # the full Newton step
+            except RuntimeError:  # singular
+                pass
+            self._settled_last = self._settled(x, stiff, free, d, g)
+            if it == self.cfg.iterations or self._closed(
+                balance, x, r, fixed, self._settled_last
+            ):
+                break
+            if since_best >= self.cfg.stall_iterations:
+                break
+            scale = float(np.abs(hess.diagonal()).mean()) or 1.0
+            eye = sparse.identity(hess.shape[0], format="csc")
+            lam = lam / 4.0 if lam > 1e-9 else 0.0
+            if lam == 0.0 and d is not None and np.all(np.isfinite(d)) and g @ d > 0.0:
+                pass  # the Newton step descends: take it
+            else:
+                lam = max(lam, 1e-8)
+                d = None
+            for _ in range(40 if d is None else 0):
+                try:
+                    d = splu((hess + lam * scale * eye).tocsc()).solve(g)
+                    if np.all(np.isfinite(d)) and g @ d > 0.0:
+                        break
+                except RuntimeError:  # singular
+                    pass
+                lam = max(4.0 * lam, 1e-8)
+            else:
+                if d is None or not np.all(np.isfinite(d)) or g @ d <= 0.0:
+                    break  # no descent direction at any damping
+            step, slope = 1.0, float(g @ d)
+            for _ in range(30):
+                x_try = x.ravel().copy()
+                x_try[free] += step * d
+                x_try = x_try.reshape(-1, 3)
+                pot_try = self._potential(x_try, external)
+                if pot_try <= pot - 1e-4 * step * slope:
+                    break
+                step *= 0.5
+            else:
+                break  # no descent at any step length: the float64 floor
+            if step < 1.0:
+                lam = max(4.0 * lam, 1e-8)
+            x, pot = x_try, pot_try
+            r = self.elastic_forces(x) + external
+            since_best += 1
+            if (norm := _norm(r, fixed)) < 0.99 * best:
+                best, since_best = norm, 0
+        return x, r, it, balance
+
+    def _settled(self, x, stiff, free, d, g) -> bool:
+        """The reaction test of ``reaction_tolerance_n``: would the Newton step ``d`` move the
+        held groups' forces (and torques) by less than the tolerances?"""
+        tol = self.cfg.reaction_tolerance_n
+        if tol is None:
+            return True
+        if d is None or not np.all(np.isfinite(d)) or g @ d <= 0.0:
+            return False  # no descending Newton step: not near a minimum
+        change = (stiff[:, free] @ d).reshape(-1, 3)  # Δ(elastic force) on every vertex
+        for idx in self._groups_now.values():
+            df = change[idx]
+            if np.linalg.norm(df.sum(axis=0)) > tol:
+                return False
+            m_tol = self.cfg.moment_tolerance_nm
+            if m_tol is not None:
+                arm = x[idx] - x[idx].mean(axis=0)
+                if np.linalg.norm(np.cross(arm, df).sum(axis=0)) > m_tol:
+                    return False
+        return True
+
+    def _converge_residual(self, x, fixed, external, reuse):
         """Damped Newton iterations in a trust region, on the free degrees of freedom.
 
         A step is kept only if it lowers the free residual. Each step is capped at the trust

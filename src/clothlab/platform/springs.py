@@ -42,6 +42,13 @@ class SpringSet:
         """Number of springs."""
         return int(self.i.size)
 
+    def energy(self, x: np.ndarray) -> float:
+        """Elastic energy ``Σ ½ k (l − L)²`` of the springs at positions ``x`` [J]."""
+        if not self.count:
+            return 0.0
+        length = np.linalg.norm(x[self.j] - x[self.i], axis=1)
+        return float((0.5 * self.k * (length - self.rest) ** 2).sum())
+
     def forces(self, x: np.ndarray) -> np.ndarray:
         """``(N, 3)`` spring forces on every vertex at positions ``x`` [N]."""
         out = np.zeros((self.n, 3))

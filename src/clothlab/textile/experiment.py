@@ -230,6 +230,8 @@ class PullTwistRig:
                 iterations=48,
                 balance_tolerance=tolerance,
                 moment_tolerance_nm=moment,
+                reaction_tolerance_n=tolerance * weight,
+                precision="float64",
             ),
         )
         uv = self.mesh.rest_uv
