@@ -1,11 +1,11 @@
-"""The float64 elastic backend is Newton's material, differentiated exactly, and its solve converges.
+"""The float64 elastic backend: Newton's material, differentiated exactly; its solve converges.
 
 Truths checked: its forces equal Newton's own float32 kernel's on a deformed strip (so both
 backends describe one material); forces are minus the gradient of its energy; its element
 Hessians equal an automatic-differentiation reference of the same energies; a twisted woven
 strip, on which the float32 solve stalls at its force floor (~1e-2 N), is converged to a true
-equilibrium (residual < 1e-4 N), and a reading accepted by the reaction test agrees with the fully converged
-one within its tolerance.
+equilibrium (residual < 1e-4 N), and a reading accepted by the reaction test agrees with the
+fully converged one within its tolerance.
 """
 
 from __future__ import annotations
@@ -150,6 +150,6 @@ def test_float64_solve_converges_a_twisted_woven_strip(strip):
 
 
 def test_precision_is_checked():
-    with pytest.raises(ValueError, match="float32.*float64"):
+    with pytest.raises(ValueError, match=r"float32.*float64"):
         EquilibriumCfg(precision="float16")
     assert dataclasses.replace(EquilibriumCfg(), precision="float64").precision == "float64"

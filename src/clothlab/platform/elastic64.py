@@ -140,9 +140,11 @@ class Elastic64:
         out = np.zeros((t, 3, 3, 3, 3))  # vertex v, vertex u, 3 × 3
         for p_ in range(2):
             for q in range(2):
-                out += w[p_][:, :, None, None, None] * w[q][:, None, :, None, None] * hf[p_][q][
-                    :, None, None
-                ]
+                out += (
+                    w[p_][:, :, None, None, None]
+                    * w[q][:, None, :, None, None]
+                    * hf[p_][q][:, None, None]
+                )
         out *= self._area[:, None, None, None, None]
         return out.transpose(0, 1, 3, 2, 4).reshape(t, 9, 9)
 

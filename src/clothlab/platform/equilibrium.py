@@ -22,6 +22,7 @@ weight, is the certificate; the largest single residual is reported too.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 from dataclasses import dataclass
 
@@ -396,14 +397,10 @@ class EquilibriumSolver:
             hess = -stiff[free][:, free]
             g = r.ravel()[free]  # −∇Π
             d = None
-            try:
+            with contextlib.suppress(RuntimeError):  # singular: no Newton step
                 d = splu(hess.tocsc()).solve(g)  # the full Newton step
-            except RuntimeError:  # singular
-                pass
             self._settled_last = self._settled(x, stiff, free, d, g)
-            if it == self.cfg.iterations or self._closed(
-                balance, x, r, fixed, self._settled_last
-            ):
+            if it == self.cfg.iterations or self._closed(balance, x, r, fixed, self._settled_last):
                 break
             if since_best >= self.cfg.stall_iterations:
                 break
@@ -447,8 +444,11 @@ class EquilibriumSolver:
         return x, r, it, balance
 
     def _settled(self, x, stiff, free, d, g) -> bool:
-        """The reaction test of ``reaction_tolerance_n``: would the Newton step ``d`` move the
-        held groups' forces (and torques) by less than the tolerances?"""
+        """The reaction test of ``reaction_tolerance_n``.
+
+        Would the full Newton step ``d`` move every held group's force (and torque) by less
+        than the tolerances?
+        """
         tol = self.cfg.reaction_tolerance_n
         if tol is None:
             return True
