@@ -69,3 +69,27 @@ def test_one_pg2_trial_per_head_runs_end_to_end(head, tmp_path, capsys):
     assert head_max is not None and head_max > 0.0  # the shirt touched the head
     assert (tmp_path / "score_sheet.xlsx").exists()
     assert sheet["published"]["time_s"] is not None  # Table C.2's row for the comparison
+
+
+def test_a_restart_backs_straight_up_before_moving_sideways():
+    from types import SimpleNamespace
+
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    moves = []
+    trial = SimpleNamespace(episode=SimpleNamespace(move=moves.append))
+    s = StrategyDressing()
+    s._commanded = None
+    s._retreat(trial, hover=1.0)
+    assert moves == []  # nothing commanded yet: nothing to back out of
+    s._go(trial, (0.02, -0.01, 0.90), 0.08, 0.1)  # where an attempt gave up: low, off-centre
+    moves.clear()
+    s._retreat(trial, hover=1.0)
+    tcps = np.array([[f[m].position_m for m in ("left", "right")] for f in moves])  # (k, 2, 3)
+    assert len(moves) == 5  # 0.10 m in 0.02 m steps
+    np.testing.assert_allclose(
+        tcps[:, :, :2], np.broadcast_to(tcps[0, :, :2], tcps[:, :, :2].shape)
+    )
+    z = tcps[:, 0, 2]
+    assert np.all(np.diff(z) > 0) and z[-1] == pytest.approx(z[0] + 0.08)
+    assert s._commanded[0][2] == pytest.approx(1.0)

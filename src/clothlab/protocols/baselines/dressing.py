@@ -97,6 +97,8 @@ class StrategyDressing(Strategy):
     """Pause after each step, sensing [s]."""
     clearance_m = 0.012
     """The hands stay this far from the head's surface [m]."""
+    retreat_step_m = 0.02
+    """A restart first backs the team straight up in steps of this [m]."""
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
 
@@ -112,7 +114,7 @@ class StrategyDressing(Strategy):
         """GR2 (pg1), then MAN; stops at the first phase it cannot do."""
         head, shirt = trial.knowledge.head(), trial.knowledge.garment()
         rng = trial.episode.spawn_rng()
-        self._last_forces = None
+        self._last_forces, self._commanded = None, None
         if trial.start == "pg1" and not self._second_collar(trial, shirt):
             return
         table_z = trial.episode.world.cfg.table.height_m
@@ -141,6 +143,26 @@ class StrategyDressing(Strategy):
 
     def _go(self, trial: TrialRun, centre, opening: float, yaw: float) -> None:
         trial.episode.move(self._formation(centre, opening, yaw))
+        self._commanded = (np.array(centre, dtype=float), float(opening), float(yaw))
+
+    def _retreat(self, trial: TrialRun, hover: float) -> None:
+        """Back out of an attempt: straight up to ``hover`` before anything moves sideways.
+
+        The formation (centre xy, opening, yaw) is kept; the team rises in ``retreat_step_m``
+        steps.
+
+        A restart used to go from wherever the attempt stopped (low, off-centre, the opening
+        narrowed) to the centred pre-position in one joint-space move, which swung a hand
+        through the head (measured: −0.2 mm, 0.2 s after the first restart of the [sh] pg2
+        trial). Going up first keeps the hands on the vertical lines that were clear below.
+        """
+        if self._commanded is None:
+            return
+        centre, opening, yaw = self._commanded
+        centre = centre.copy()
+        while centre[2] < hover - 1e-6:
+            centre[2] = min(centre[2] + self.retreat_step_m, hover)
+            self._go(trial, centre, opening, yaw)
 
     def _forces(self, trial: TrialRun) -> dict[str, np.ndarray]:
         """The estimated end-effector forces, the last ones that were measurements."""
@@ -175,6 +197,7 @@ class StrategyDressing(Strategy):
         hx, hy = head.xy_m
         crown = head.planes(table_z)["crown"]
         wide = self.stretch * shirt.neck_width_m
+        self._retreat(trial, hover)
         centre, opening, yaw = np.array([hx, hy, hover]), wide, 0.0
         self._go(trial, centre, opening, yaw)
         trial.episode.wait(self.step_s)
