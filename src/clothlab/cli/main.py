@@ -12,7 +12,7 @@ from clothlab.errors import ClothlabError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    from clothlab.cli import assets, cloth, demo, info, protocol, robots, textile
+    from clothlab.cli import analysis, assets, cloth, demo, info, protocol, robots, textile
 
     parser = argparse.ArgumentParser(
         prog="clothlab",
@@ -31,6 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
     protocol.register(sub)
     assets.register(sub)
     textile.register(sub)
+    analysis.register(sub)
     return parser
 
 

@@ -221,6 +221,9 @@ class StrategyDressing(Strategy):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
             left, right = self._free_halves(trial, head, yaw)
+            trial.episode.event(
+                "centring", free=[left, right], y_m=float(centre[1]), z_m=float(centre[2])
+            )  # the loop's record: does the team move the opening towards the head?
             if min(left, right) >= self.free_fraction:
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
