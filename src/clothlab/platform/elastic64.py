@@ -44,6 +44,20 @@ def _sum_rows(n: int, idx: np.ndarray, vals: np.ndarray) -> np.ndarray:
     return np.stack([np.bincount(flat, v[:, d], minlength=n) for d in range(3)], axis=1)
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of ``(E, 3)`` arrays (faster than ``np.cross`` for many rows)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot products of ``(E, 3)`` arrays."""
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
 def _skew(v: np.ndarray) -> np.ndarray:
     """``(E, 3, 3)`` cross-product matrices ``[v]ₓ`` of ``(E, 3)`` vectors."""
     z = np.zeros(len(v))
@@ -102,10 +116,10 @@ class Elastic64:
         p = x[self.tri]  # (T, 3, 3)
         f0 = np.einsum("tv,tvd->td", self._a, p)
         f1 = np.einsum("tv,tvd->td", self._b, p)
-        c = np.cross(f0, f1)
+        c = _cross(f0, f1)
         j = np.maximum(np.linalg.norm(c, axis=1), 1e-20)
         n = c / j[:, None]
-        return f0, f1, j, n, np.cross(f1, n), np.cross(n, f0)
+        return f0, f1, j, n, _cross(f1, n), _cross(n, f0)
 
     def _membrane_forces(self, x: np.ndarray) -> np.ndarray:
         f0, f1, j, _n, g0, g1 = self._membrane(x)
@@ -153,39 +167,46 @@ class Elastic64:
         """``(θ, ∂θ/∂x)`` per edge for ``p`` ``(E, 4, 3)``: ``(E,)`` and ``(E, 4, 3)``."""
         x0, x1, x2, x3 = p[:, 0], p[:, 1], p[:, 2], p[:, 3]
         e = x3 - x2
-        n1 = np.cross(x2 - x0, x3 - x0)
-        n2 = np.cross(x3 - x1, x2 - x1)
-        le = np.linalg.norm(e, axis=1)
+        n1 = _cross(x2 - x0, x3 - x0)
+        n2 = _cross(x3 - x1, x2 - x1)
+        le = np.sqrt(_dot(e, e))
         e_hat = e / le[:, None]
-        a1, a2 = (n1 * n1).sum(1), (n2 * n2).sum(1)
+        a1, a2 = _dot(n1, n1), _dot(n2, n2)
         n1h, n2h = n1 / np.sqrt(a1)[:, None], n2 / np.sqrt(a2)[:, None]
-        theta = np.arctan2((np.cross(n1h, n2h) * e_hat).sum(1), (n1h * n2h).sum(1))
+        theta = np.arctan2(_dot(_cross(n1h, n2h), e_hat), _dot(n1h, n2h))
         u1 = n1 / a1[:, None]
         u2 = n2 / a2[:, None]
         d0 = -le[:, None] * u1
         d1 = -le[:, None] * u2
-        t0 = ((x0 - x3) * e_hat).sum(1)[:, None]
-        t1 = ((x1 - x3) * e_hat).sum(1)[:, None]
-        s0 = ((x0 - x2) * e_hat).sum(1)[:, None]
-        s1 = ((x1 - x2) * e_hat).sum(1)[:, None]
+        t0 = _dot(x0 - x3, e_hat)[:, None]
+        t1 = _dot(x1 - x3, e_hat)[:, None]
+        s0 = _dot(x0 - x2, e_hat)[:, None]
+        s1 = _dot(x1 - x2, e_hat)[:, None]
         d2 = -(t0 * u1 + t1 * u2)
         d3 = s0 * u1 + s1 * u2
         return theta, np.stack([d0, d1, d2, d3], axis=1)
 
-    def _bending_grad_energy(self, p: np.ndarray) -> np.ndarray:
-        """``(E, 4, 3)`` energy gradients of the edges."""
+    def _bending_grad_energy(self, p: np.ndarray, k=None, rest=None) -> np.ndarray:
+        """``(E, 4, 3)`` energy gradients of the edges (``k``, ``rest`` default: the model's)."""
+        k = self._k if k is None else k
+        rest = self._rest if rest is None else rest
         theta, dtheta = self._bending_gradients(p)
-        return (self._k * (theta - self._rest))[:, None, None] * dtheta
+        return (k * (theta - rest))[:, None, None] * dtheta
 
     def _bending_hessians(self, x: np.ndarray) -> np.ndarray:
-        """``(E, 12, 12)`` energy Hessians of the edges (central differences, float64)."""
+        """``(E, 12, 12)`` energy Hessians of the edges (central differences, float64).
+
+        All 24 perturbed copies of every edge go through one vectorised gradient evaluation.
+        """
         p = x[self.edges]
-        h = np.zeros((len(p), 12, 12))
-        for col in range(12):
-            dp = np.zeros_like(p)
-            dp[:, col // 3, col % 3] = _FD_STEP_M
-            diff = self._bending_grad_energy(p + dp) - self._bending_grad_energy(p - dp)
-            h[:, :, col] = diff.reshape(-1, 12) / (2.0 * _FD_STEP_M)
+        e = len(p)
+        dp = np.zeros((12, 1, 12))
+        dp[np.arange(12), 0, np.arange(12)] = _FD_STEP_M
+        batch = p.reshape(1, e, 12) + np.concatenate([dp, -dp])  # (24, E, 12)
+        grads = self._bending_grad_energy(
+            batch.reshape(-1, 4, 3), np.tile(self._k, 24), np.tile(self._rest, 24)
+        ).reshape(2, 12, e, 12)
+        h = ((grads[0] - grads[1]) / (2.0 * _FD_STEP_M)).transpose(1, 2, 0)  # (E, row, col)
         return 0.5 * (h + h.transpose(0, 2, 1))
 
     # --- public -----------------------------------------------------------------------------
@@ -228,7 +249,8 @@ class Elastic64:
         from scipy import sparse
 
         blocks = self.element_hessians(positions, project)
-        if self._pattern is None:
+        vals = -np.concatenate([b.ravel() for b in blocks])
+        if self._pattern is None:  # the CSR structure, and where each element entry lands
             rows, cols = [], []
             for idx in (self.tri, self.edges):
                 if not idx.size:
@@ -237,10 +259,16 @@ class Elastic64:
                 dof = (3 * idx[:, :, None] + np.arange(3)).reshape(len(idx), size)
                 rows.append(np.repeat(dof, size, axis=1).ravel())
                 cols.append(np.tile(dof, (1, size)).ravel())
-            self._pattern = (np.concatenate(rows), np.concatenate(cols))
-        vals = -np.concatenate([b.ravel() for b in blocks])
+            r, c = np.concatenate(rows), np.concatenate(cols)
+            n3 = 3 * self.n
+            key = r * n3 + c
+            unique, slot = np.unique(key, return_inverse=True)
+            indptr = np.searchsorted(unique // n3, np.arange(n3 + 1))
+            self._pattern = (slot, unique % n3, indptr, len(unique))
+        slot, indices, indptr, nnz = self._pattern
+        data = np.bincount(slot, vals, minlength=nnz)
         n3 = 3 * self.n
-        return sparse.csr_matrix((vals, self._pattern), shape=(n3, n3))
+        return sparse.csr_matrix((data, indices.copy(), indptr.copy()), shape=(n3, n3))
 
 
 def _psd(h: np.ndarray) -> np.ndarray:
