@@ -1,5 +1,7 @@
 """``clothlab textile``: every subcommand runs."""
 
+import json
+
 import pytest
 
 from clothlab.cli.main import main
@@ -39,3 +41,13 @@ def test_collect_quick_export_and_plot(collected, tmp_path, capsys):
 def test_collect_refuses_an_unknown_class(tmp_path, capsys):
     assert main(["textile", "collect", "--samples", "silk-satin", "--out", str(tmp_path)]) == 2
     assert "cotton-woven" in capsys.readouterr().err
+
+
+def test_coarse_collects_the_chosen_samples_on_the_quick_strip(tmp_path):
+    out = tmp_path / "pilot"
+    assert main(["textile", "collect", "--coarse", "--samples", "wool-knitted-03", "--reps", "1",
+                 "--no-can", "--out", str(out)]) == 0  # fmt: skip
+    meta = json.loads((out / "collection.json").read_text())
+    assert meta["experiment"]["cell_m"] == 0.04 and meta["experiment"]["solve_rate_hz"] == 20.0
+    assert meta["experiment"]["regrasp_every"] == 5  # the protocol's, not --quick's
+    assert [p.name for p in (out / "samples").iterdir()] == ["wool-knitted-03.npz"]

@@ -50,6 +50,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="one sample per class, 2 repetitions, coarse strip: a smoke test",
     )
+    c.add_argument(
+        "--coarse",
+        action="store_true",
+        help="the --quick strip and solves (4 cm cells, 20 Hz) with the full protocol on the "
+        "chosen samples and repetitions: a pilot dataset in a fraction of the time",
+    )
     c.add_argument("--workers", type=int, default=1, help="processes, one sample each (1)")
     c.add_argument("--no-can", action="store_true", help="skip the CAN stream")
     c.add_argument("--out", required=True, metavar="DIR", help="collection directory")
@@ -104,6 +110,9 @@ def run_collect(args: argparse.Namespace) -> int:
     from clothlab.textile.samples import select_samples
 
     cfg = quick_cfg() if args.quick else ExperimentCfg()
+    if args.coarse and not args.quick:
+        quick = quick_cfg()
+        cfg = replace(cfg, solve_rate_hz=quick.solve_rate_hz, cell_m=quick.cell_m)
     if args.reps is not None:
         cfg = replace(cfg, reps=args.reps)
     if args.no_can:
