@@ -1,0 +1,186 @@
+"""Paper B's training objective for the mapping module and its schedules.
+
+Per tuple ``(I1, I2, a)`` (SPEC §9, Paper B eq. B.4–B.6)::
+
+    L = ½ (L_vae(I1) + L_vae(I2)) + γ · L_action
+    L_vae(I) = ‖I − Î‖²  (sum over pixels, images in [0, 1])  +  β · KL(q(z|I) ‖ N(0, 1))
+    L_action = max(0, d_m − ‖z1 − z2‖_p)   for action pairs (a = 1)
+             = ‖z1 − z2‖_p                  for no-action pairs (a = 0)
+
+with ``z`` the posterior means (the encodings the roadmap is built on) and ``p = 1``. Every term
+is averaged over the batch. For an AE the KL term is absent; for the Siamese (encoder-only)
+model only the action term remains.
+
+Schedules: ``β`` rises linearly from 0 to ``beta_max`` over the first ``beta_ramp_fraction`` of
+the epochs (Paper B: 0 → 2 over 400 of 500 epochs) and then stays; ``d_m`` starts at
+``dm_start`` (0) and, at the end of every ``dm_every``-th epoch (5th, 10th, …), grows by
+``dm_step`` (0.1) while the largest no-action distance of that epoch exceeds the smallest action
+distance (:func:`update_dm`). Paper B's d_m ended at 2.3 ± 0.1 (hard stacking) and 2.6 (normal).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from clothlab.analysis.lsr.models import VAECfg
+from clothlab.errors import ConfigError
+
+__all__ = [
+    "LSRTrainCfg",
+    "action_loss",
+    "beta_at",
+    "kl_loss",
+    "mapping_loss",
+    "pair_distances",
+    "recon_loss",
+    "update_dm",
+]
+
+
+@dataclass(frozen=True)
+class LSRTrainCfg:
+    """Training settings; defaults are Paper B's where the paper gives them."""
+
+    model: VAECfg = field(default_factory=VAECfg)
+    """Architecture (default: the CPU-sized VAE, latent 12)."""
+    epochs: int = 500
+    """Passes over the tuples (Paper B: 500)."""
+    batch_size: int = 64
+    """Tuples per optimiser step (Paper E: 64)."""
+    lr: float = 1e-3
+    """Adam learning rate (not stated in Paper B)."""
+    beta_max: float = 2.0
+    """Final KL weight β (Paper B: 2)."""
+    beta_ramp_fraction: float = 0.8
+    """Share of the epochs over which β rises from 0 (Paper B: 400 of 500)."""
+    gamma: float = 100.0
+    """Weight γ of the action term (Paper B: 100; its AE used 1000)."""
+    dm_start: float = 0.0
+    """Initial minimum action distance d_m [latent L_p units] (Paper B: 0)."""
+    dm_step: float = 0.1
+    """Increment Δd_m (Paper B: 0.1 for VAEs, 1 for its AE)."""
+    dm_every: int = 5
+    """d_m may grow at the end of every ``dm_every``-th epoch (Paper B: 5)."""
+    p: float = 1.0
+    """Order of the latent metric L_p (Paper B's best: 1; 2 and inf allowed)."""
+    use_action_term: bool = True
+    """False trains the baseline VAE of Paper B (no action term, d_m frozen)."""
+    seed: int = 0
+    """Seed of the weights, posterior samples and batch order."""
+    device: str = "cpu"
+    """``cpu`` or ``cuda[:k]`` (a clear error if CUDA is absent)."""
+    threads: int = 1
+    """torch CPU threads during training (0: leave torch's setting)."""
+    checkpoint_every: int = 10
+    """Write ``last.pt`` every this many epochs (and after the final one)."""
+
+    def __post_init__(self) -> None:
+        if self.epochs < 1 or self.batch_size < 1 or self.dm_every < 1:
+            raise ConfigError("epochs, batch_size and dm_every must be >= 1")
+        if not 0.0 <= self.beta_ramp_fraction <= 1.0:
+            raise ConfigError(
+                f"beta_ramp_fraction must be in [0, 1], got {self.beta_ramp_fraction}"
+            )
+        if self.p not in (1.0, 2.0, float("inf")):
+            raise ConfigError(f"p must be 1, 2 or inf, got {self.p}")
+        if min(self.lr, self.gamma + 1, self.beta_max + 1, self.checkpoint_every) <= 0:
+            raise ConfigError("lr and checkpoint_every must be > 0; gamma, beta_max >= 0")
+
+
+def beta_at(epoch: int, cfg: LSRTrainCfg) -> float:
+    """KL weight in (0-based) ``epoch``: linear from 0 over the ramp, then ``beta_max``."""
+    ramp = round(cfg.beta_ramp_fraction * cfg.epochs)
+    return cfg.beta_max if ramp == 0 else cfg.beta_max * min(1.0, epoch / ramp)
+
+
+def update_dm(
+    dm: float,
+    epoch: int,
+    action_dists: Sequence[float] | np.ndarray,
+    no_action_dists: Sequence[float] | np.ndarray,
+    cfg: LSRTrainCfg,
+) -> float:
+    """d_m after 1-based ``epoch`` ended, given that epoch's latent pair distances.
+
+    Grows by ``cfg.dm_step`` when ``epoch`` is a multiple of ``cfg.dm_every`` and the largest
+    no-action distance exceeds the smallest action distance; unchanged otherwise (also when
+    either kind of pair is absent, or the action term is off).
+    """
+    act, no = np.asarray(action_dists, float), np.asarray(no_action_dists, float)
+    if not cfg.use_action_term or epoch % cfg.dm_every or act.size == 0 or no.size == 0:
+        return dm
+    return dm + cfg.dm_step if no.max() > act.min() else dm
+
+
+def pair_distances(z1: Any, z2: Any, p: float = 1.0) -> Any:
+    """``‖z1 − z2‖_p`` per row (torch tensors ``(B, D)`` → ``(B,)``)."""
+    import torch
+
+    return torch.linalg.vector_norm(z1 - z2, ord=p, dim=1)
+
+
+def action_loss(z1: Any, z2: Any, a: Any, dm: float, p: float = 1.0) -> Any:
+    """Batch mean of the action term: hinge at ``dm`` for a = 1, the distance for a = 0."""
+    import torch
+
+    d = pair_distances(z1, z2, p)
+    a = a.to(d.dtype)
+    return (a * torch.clamp(dm - d, min=0) + (1 - a) * d).mean()
+
+
+def recon_loss(x_hat: Any, x: Any) -> Any:
+    """Squared error summed over pixels and channels, averaged over the batch."""
+    return ((x_hat - x) ** 2).flatten(1).sum(1).mean()
+
+
+def kl_loss(mu: Any, logvar: Any) -> Any:
+    """KL(N(mu, e^logvar) ‖ N(0, 1)) summed over latent dims, averaged over the batch."""
+    return (-0.5 * (1 + logvar - mu**2 - logvar.exp()).sum(1)).mean()
+
+
+def mapping_loss(
+    out1: tuple,
+    out2: tuple,
+    x1: Any,
+    x2: Any,
+    a: Any,
+    *,
+    beta: float,
+    dm: float,
+    cfg: LSRTrainCfg,
+) -> dict[str, Any]:
+    """Paper B's loss for a batch of pairs.
+
+    Args:
+        out1: Model output ``(x_hat, mu, logvar, z)`` for the first images.
+        out2: The same for the second images.
+        x1: First images ``(B, 3, H, W)`` in [0, 1].
+        x2: Second images.
+        a: ``(B,)`` action flags.
+        beta: Current KL weight.
+        dm: Current minimum action distance.
+        cfg: Supplies ``gamma``, ``p`` and ``use_action_term``.
+
+    Returns:
+        ``{"loss", "recon", "kl", "action"}`` (tensors; ``loss`` is the one to minimise).
+    """
+    import torch
+
+    zero = x1.new_zeros(())
+    recon = kl = zero
+    if out1[0] is not None:
+        recon = 0.5 * (recon_loss(out1[0], x1) + recon_loss(out2[0], x2))
+    if out1[2] is not None:
+        kl = 0.5 * (kl_loss(out1[1], out1[2]) + kl_loss(out2[1], out2[2]))
+    act = action_loss(out1[1], out2[1], a, dm, cfg.p) if cfg.use_action_term else zero
+    loss = recon + beta * kl + cfg.gamma * act
+    return {
+        "loss": loss,
+        "recon": recon.detach(),
+        "kl": kl.detach(),
+        "action": torch.as_tensor(act).detach(),
+    }

@@ -1,0 +1,178 @@
+"""Mapping models of the LSR: a ResNet VAE (Paper B), an AE and an encoder-only Siamese net.
+
+Encoder: a 3 × 3 stem convolution to ``width`` channels, then ``n_stages`` stages; each stage
+halves the resolution with a strided residual block (channels doubling up to ``max_channels``)
+followed by ``blocks_per_stage − 1`` plain residual blocks; the final map is flattened and a
+linear layer gives ``(mu, logvar)`` (VAE) or ``z`` (AE, Siamese; ``logvar`` is then ``None``).
+Decoder: the mirror image — linear to the smallest map, ``n_stages`` stages of nearest-neighbour
+×2 upsampling and residual blocks, a 3 × 3 convolution to RGB and a sigmoid (pixels in [0, 1]).
+Residual block: conv3×3–BN–ReLU–conv3×3–BN plus the (1 × 1-projected where needed) input, ReLU.
+
+Sizes (``VAECfg.preset``): ``cpu`` — width 8, 5 stages, 1 block per stage, ≤ 128 channels,
+≈ 1.4 M parameters at 256 px (latent 12), the default; ``paper`` — width 32, 6 stages, 2 blocks
+per stage, ≤ 512 channels, ≈ 54 M parameters at 256 px: a stand-in of the size class Paper B
+used (it names a ResNet with two-deep blocks; the exact network lives in the authors' code).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cache
+from typing import Any
+
+from clothlab.errors import ConfigError, UnknownNameError
+
+__all__ = ["MODEL_KINDS", "PRESETS", "VAECfg", "build_mapping_model", "parameter_count"]
+
+MODEL_KINDS = ("vae", "ae", "siamese")
+"""``vae``: Paper B; ``ae``: deterministic autoencoder; ``siamese``: encoder only."""
+
+
+@dataclass(frozen=True)
+class VAECfg:
+    """Architecture of a mapping model."""
+
+    kind: str = "vae"
+    """One of :data:`MODEL_KINDS`."""
+    image_size: int = 256
+    """Input side [px]; must be divisible by ``2 ** n_stages``."""
+    latent_dim: int = 12
+    """Latent dimension (Paper B: 12 for the simulated tasks, 16 for folding)."""
+    width: int = 8
+    """Channels after the stem; doubled by every stage up to ``max_channels``."""
+    n_stages: int = 5
+    """Resolution halvings in the encoder (and doublings in the decoder)."""
+    blocks_per_stage: int = 1
+    """Residual blocks per stage (Paper B's ResNet: 2)."""
+    max_channels: int = 128
+    """Cap on the channel count."""
+
+    def __post_init__(self) -> None:
+        if self.kind not in MODEL_KINDS:
+            raise UnknownNameError("mapping model kind", self.kind, MODEL_KINDS)
+        if min(self.latent_dim, self.width, self.n_stages, self.blocks_per_stage) < 1:
+            raise ConfigError("latent_dim, width, n_stages and blocks_per_stage must be >= 1")
+        if self.image_size % (2**self.n_stages) or self.image_size < 2**self.n_stages:
+            raise ConfigError(
+                f"image_size {self.image_size} px must be a multiple of 2**n_stages = "
+                f"{2**self.n_stages}; lower n_stages or change the image size"
+            )
+
+    def channels(self, stage: int) -> int:
+        """Channels at the output of encoder stage ``stage`` (0 = the stem)."""
+        return min(self.width * 2**stage, self.max_channels)
+
+    @staticmethod
+    def preset(name: str, **overrides: Any) -> VAECfg:
+        """A named size (``cpu`` or ``paper``) with optional field overrides."""
+        if name not in PRESETS:
+            raise UnknownNameError("model size preset", name, PRESETS)
+        return replace(PRESETS[name], **overrides)
+
+
+PRESETS: dict[str, VAECfg] = {
+    "cpu": VAECfg(),
+    "paper": VAECfg(width=32, n_stages=6, blocks_per_stage=2, max_channels=512),
+}
+"""Named model sizes (see the module docstring)."""
+
+
+@cache
+def _modules() -> dict[str, type]:
+    """Build the torch module classes on first use (keeps ``import`` of this module cheap)."""
+    import torch
+    from torch import nn
+
+    class ResBlock(nn.Module):
+        def __init__(self, c_in: int, c_out: int, stride: int = 1):
+            super().__init__()
+            self.body = nn.Sequential(
+                nn.Conv2d(c_in, c_out, 3, stride, 1, bias=False),
+                nn.BatchNorm2d(c_out),
+                nn.ReLU(inplace=True),
+                nn.Conv2d(c_out, c_out, 3, 1, 1, bias=False),
+                nn.BatchNorm2d(c_out),
+            )
+            self.skip = (
+                nn.Identity()
+                if stride == 1 and c_in == c_out
+                else nn.Sequential(
+                    nn.Conv2d(c_in, c_out, 1, stride, bias=False), nn.BatchNorm2d(c_out)
+                )
+            )
+
+        def forward(self, x):
+            return torch.relu(self.body(x) + self.skip(x))
+
+    def stage(cfg: VAECfg, c_in: int, c_out: int, down: bool) -> nn.Sequential:
+        first = (
+            ResBlock(c_in, c_out, 2)
+            if down
+            else nn.Sequential(nn.Upsample(scale_factor=2, mode="nearest"), ResBlock(c_in, c_out))
+        )
+        rest = [ResBlock(c_out, c_out) for _ in range(cfg.blocks_per_stage - 1)]
+        return nn.Sequential(first, *rest)
+
+    class MappingModel(nn.Module):
+        """Encoder (+ decoder unless Siamese); ``encode`` → (mu, logvar or None)."""
+
+        def __init__(self, cfg: VAECfg):
+            super().__init__()
+            self.cfg = cfg
+            n = cfg.n_stages
+            self.side = cfg.image_size // 2**n
+            flat = cfg.channels(n) * self.side**2
+            out = 2 * cfg.latent_dim if cfg.kind == "vae" else cfg.latent_dim
+            self.encoder = nn.Sequential(
+                nn.Conv2d(3, cfg.width, 3, 1, 1, bias=False),
+                nn.BatchNorm2d(cfg.width),
+                nn.ReLU(inplace=True),
+                *(stage(cfg, cfg.channels(i), cfg.channels(i + 1), True) for i in range(n)),
+                nn.Flatten(),
+                nn.Linear(flat, out),
+            )
+            self.decoder = None
+            if cfg.kind != "siamese":
+                self.fc = nn.Linear(cfg.latent_dim, flat)
+                self.decoder = nn.Sequential(
+                    *(
+                        stage(cfg, cfg.channels(i + 1), cfg.channels(i), False)
+                        for i in reversed(range(n))
+                    ),
+                    nn.Conv2d(cfg.width, 3, 3, 1, 1),
+                    nn.Sigmoid(),
+                )
+
+        def encode(self, x):
+            h = self.encoder(x)
+            if self.cfg.kind == "vae":
+                mu, logvar = h.chunk(2, dim=1)
+                return mu, logvar
+            return h, None
+
+        def decode(self, z):
+            if self.decoder is None:
+                raise ConfigError("a Siamese mapping model has no decoder; use kind 'vae'/'ae'")
+            c = self.cfg.channels(self.cfg.n_stages)
+            return self.decoder(self.fc(z).view(-1, c, self.side, self.side))
+
+        def forward(self, x, sample: bool = True):
+            """``(x_hat or None, mu, logvar or None, z)``; z is a posterior sample if asked."""
+            mu, logvar = self.encode(x)
+            z = mu
+            if logvar is not None and sample and self.training:
+                z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
+            x_hat = None if self.decoder is None else self.decode(z)
+            return x_hat, mu, logvar, z
+
+    return {"MappingModel": MappingModel, "ResBlock": ResBlock}
+
+
+def build_mapping_model(cfg: VAECfg | None = None) -> Any:
+    """A fresh ``torch.nn.Module`` for ``cfg`` (default: the ``cpu`` preset VAE)."""
+    return _modules()["MappingModel"](cfg or VAECfg())
+
+
+def parameter_count(model: Any) -> int:
+    """Number of trainable parameters of a torch module."""
+    return sum(p.numel() for p in model.parameters() if p.requires_grad)

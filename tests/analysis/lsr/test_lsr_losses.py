@@ -1,0 +1,111 @@
+import numpy as np
+import pytest
+import torch
+
+from clothlab.analysis.lsr.losses import (
+    LSRTrainCfg,
+    action_loss,
+    beta_at,
+    kl_loss,
+    mapping_loss,
+    recon_loss,
+    update_dm,
+)
+from clothlab.errors import ConfigError
+
+
+def test_action_term_on_hand_computed_pairs():
+    z1 = torch.tensor([[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]])
+    z2 = torch.tensor([[1.0, 0.0], [1.0, 1.5], [3.0, -1.0]])  # L1 distances 1, 0.5, 4
+    a = torch.tensor([1, 0, 1])
+    # hinge max(0, 2 - 1) = 1; no-action 0.5; hinge max(0, 2 - 4) = 0
+    assert float(action_loss(z1, z2, a, dm=2.0)) == pytest.approx(1.5 / 3)
+    assert float(action_loss(z1, z2, a, dm=0.0)) == pytest.approx(0.5 / 3)
+    # L2 distance of the third pair is sqrt(10) > 2, L_inf of the first is 1
+    assert float(action_loss(z1, z2, a, dm=2.0, p=float("inf"))) == pytest.approx(1.5 / 3)
+
+
+def test_vae_terms_on_hand_computed_tensors():
+    x = torch.zeros(2, 3, 2, 2)
+    x_hat = torch.full((2, 3, 2, 2), 0.5)
+    assert float(recon_loss(x_hat, x)) == pytest.approx(12 * 0.25)
+    mu = torch.tensor([[1.0, 2.0], [0.0, 0.0]])
+    logvar = torch.tensor([[0.0, 0.0], [np.log(2.0), 0.0]])
+    # KL = ½ Σ(mu² + σ² − 1 − log σ²): row 0 → 2.5; row 1 → ½ (2 − 1 − ln 2)
+    expected = (2.5 + 0.5 * (1 - np.log(2.0))) / 2
+    assert float(kl_loss(mu, logvar)) == pytest.approx(expected, rel=1e-6)
+
+
+def test_mapping_loss_combines_the_terms():
+    cfg = LSRTrainCfg(gamma=100.0)
+    x1, x2 = torch.zeros(1, 3, 2, 2), torch.ones(1, 3, 2, 2)
+    mu1, mu2, lv = torch.tensor([[0.0, 0.0]]), torch.tensor([[0.5, 0.0]]), torch.zeros(1, 2)
+    out1 = (torch.full_like(x1, 0.5), mu1, lv, mu1)
+    out2 = (torch.full_like(x2, 0.5), mu2, lv, mu2)
+    t = mapping_loss(out1, out2, x1, x2, torch.tensor([1.0]), beta=2.0, dm=1.0, cfg=cfg)
+    recon, kl, act = 3.0, 0.5 * (0 + 0.125), 0.5  # hinge 1 − 0.5
+    assert float(t["recon"]) == pytest.approx(recon) and float(t["kl"]) == pytest.approx(kl)
+    assert float(t["loss"]) == pytest.approx(recon + 2.0 * kl + 100.0 * act)
+    base = LSRTrainCfg(use_action_term=False)
+    tb = mapping_loss(out1, out2, x1, x2, torch.tensor([1.0]), beta=2.0, dm=1.0, cfg=base)
+    assert float(tb["loss"]) == pytest.approx(recon + 2.0 * kl)
+
+
+def test_beta_ramp_scales_with_epochs():
+    paper = LSRTrainCfg()
+    assert [beta_at(e, paper) for e in (0, 100, 200, 400, 499)] == [0.0, 0.5, 1.0, 2.0, 2.0]
+    short = LSRTrainCfg(epochs=10)  # ramp over 8 epochs
+    assert beta_at(4, short) == pytest.approx(1.0) and beta_at(8, short) == 2.0
+    assert beta_at(0, LSRTrainCfg(beta_ramp_fraction=0.0)) == 2.0
+
+
+def test_dm_schedule_increments_exactly_when_it_should():
+    cfg = LSRTrainCfg()
+    act = np.array([0.4, 1.0, 2.0])
+    overlap, separated = np.array([0.1, 0.5]), np.array([0.1, 0.3])
+    dm, grown = 0.0, []
+    for epoch in range(1, 31):
+        no = overlap if epoch <= 15 else separated  # the pairs separate after epoch 15
+        new = update_dm(dm, epoch, act, no, cfg)
+        if new != dm:
+            grown.append(epoch)
+        dm = new
+    assert grown == [5, 10, 15] and dm == pytest.approx(0.3)
+    assert update_dm(0.0, 5, act, [], cfg) == 0.0  # no no-action pairs: nothing to compare
+    assert update_dm(0.0, 5, act, overlap, LSRTrainCfg(use_action_term=False)) == 0.0
+    assert update_dm(0.0, 4, act, overlap, LSRTrainCfg(dm_every=2, dm_step=0.5)) == 0.5
+
+
+def test_action_term_alone_separates_pairs_of_free_codes():
+    # 6 states × 4 observations, each with a free latent code, trained only with the action term
+    g = torch.Generator().manual_seed(0)
+    z = torch.nn.Parameter(0.01 * torch.randn(24, 4, generator=g))
+    state = torch.arange(24) // 4
+    pairs = torch.combinations(torch.arange(24))
+    a = (state[pairs[:, 0]] != state[pairs[:, 1]]).float()
+    cfg, dm = LSRTrainCfg(dm_step=0.1, dm_every=5), 0.0
+    opt = torch.optim.Adam([z], lr=0.02)
+
+    def dists():
+        d = (z[pairs[:, 0]] - z[pairs[:, 1]]).abs().sum(1).detach().numpy()
+        return d[a.numpy() == 1], d[a.numpy() == 0]
+
+    start_act, start_no = dists()
+    assert start_no.max() > start_act.min()  # overlapping at the start
+    for epoch in range(1, 301):
+        for _ in range(5):
+            loss = action_loss(z[pairs[:, 0]], z[pairs[:, 1]], a, dm)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        dm = update_dm(dm, epoch, *dists(), cfg)
+    act, no = dists()
+    assert no.max() < act.min() and dm > 0.0
+    assert act.min() >= 0.9 * dm
+
+
+def test_cfg_validation():
+    with pytest.raises(ConfigError, match="p must be"):
+        LSRTrainCfg(p=3.0)
+    with pytest.raises(ConfigError, match="beta_ramp_fraction"):
+        LSRTrainCfg(beta_ramp_fraction=1.5)

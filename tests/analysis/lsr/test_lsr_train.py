@@ -1,0 +1,80 @@
+import json
+
+import numpy as np
+import pytest
+import torch
+
+import clothlab.analysis.lsr.train as train_mod
+from clothlab.analysis.lsr.data import load_pair_dataset
+from clothlab.analysis.lsr.losses import LSRTrainCfg
+from clothlab.analysis.lsr.models import VAECfg
+from clothlab.analysis.lsr.stacking_pairs import StackPairsCfg, write_stacking_dataset
+from clothlab.analysis.lsr.stacking_render import StackRenderCfg
+from clothlab.analysis.lsr.train import decode, encode, load_run, train_mapping
+from clothlab.errors import ConfigError
+
+MODEL = VAECfg(image_size=32, width=4, n_stages=3, max_channels=16)
+
+
+@pytest.fixture(scope="module")
+def data_dir(tmp_path_factory):
+    cfg = StackPairsCfg(n_pairs=16, seed=2, render=StackRenderCfg(image_size=32))
+    return write_stacking_dataset(tmp_path_factory.mktemp("lsr") / "ns", cfg)
+
+
+def _cfg(**kw):
+    return LSRTrainCfg(
+        model=MODEL, **{"epochs": 3, "batch_size": 8, "dm_every": 1, "checkpoint_every": 1, **kw}
+    )
+
+
+def test_tiny_run_writes_its_files_and_encodes(data_dir, tmp_path):
+    run = train_mapping(data_dir, _cfg(), tmp_path / "run", progress=False)
+    assert {p.name for p in (tmp_path / "run").iterdir()} == {"model.json", "last.pt", "model.pt"}
+    info = json.loads((tmp_path / "run" / "model.json").read_text())
+    assert info["finished"] and info["epochs_done"] == 3 and len(info["dm_history"]) == 3
+    assert info["data"]["task"] == "stacking-normal" and info["cfg"]["model"]["width"] == 4
+    assert all(np.isfinite(h["loss"]) for h in info["history"])
+    assert info["history"][0]["beta"] == 0.0 and info["history"][1]["beta"] > 0
+    images = load_pair_dataset(data_dir).images[:5]
+    mu, logvar = encode(run, images)
+    assert mu.shape == (5, 12) and logvar.shape == (5, 12)
+    out = decode(run, mu)
+    assert out.shape == (5, 32, 32, 3) and out.dtype == np.uint8
+    again = load_run(tmp_path / "run")
+    assert np.allclose(encode(again, images)[0], mu, atol=1e-5)
+    assert np.allclose(encode(run, images.astype(np.float32) / 255)[0], mu, atol=1e-5)
+
+
+def test_resume_after_interruption_matches_an_uninterrupted_run(data_dir, tmp_path, monkeypatch):
+    cfg = _cfg(epochs=4)
+    full = train_mapping(data_dir, cfg, tmp_path / "full", progress=False)
+    calls, real = [], train_mod._epoch
+
+    def flaky(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(train_mod, "_epoch", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        train_mapping(data_dir, cfg, tmp_path / "cut", progress=False)
+    monkeypatch.setattr(train_mod, "_epoch", real)
+    assert json.loads((tmp_path / "cut" / "model.json").read_text())["epochs_done"] == 2
+    resumed = train_mapping(data_dir, cfg, tmp_path / "cut", progress=False)
+    want, got = full.model.state_dict(), resumed.model.state_dict()
+    assert want.keys() == got.keys()
+    assert all(torch.allclose(want[k].float(), got[k].float(), atol=1e-6) for k in want)
+    losses = [[h["loss"] for h in r.info["history"]] for r in (full, resumed)]
+    assert np.allclose(*losses) and resumed.info["dm_history"] == full.info["dm_history"]
+    with pytest.raises(ConfigError, match="another config"):
+        train_mapping(data_dir, _cfg(epochs=5), tmp_path / "cut", progress=False)
+
+
+def test_clear_errors(data_dir, tmp_path):
+    with pytest.raises(ConfigError, match="model expects"):
+        train_mapping(data_dir, LSRTrainCfg(epochs=1), tmp_path / "r", progress=False)
+    if not torch.cuda.is_available():
+        with pytest.raises(ConfigError, match="no CUDA"):
+            train_mapping(data_dir, _cfg(device="cuda"), tmp_path / "r", progress=False)
