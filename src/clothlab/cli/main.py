@@ -12,7 +12,7 @@ from clothlab.errors import ClothlabError
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every command."""
-    from clothlab.cli import analysis, assets, cloth, demo, info, protocol, robots, textile
+    from clothlab.cli import analysis, assets, cloth, demo, info, lsr, protocol, robots, textile
 
     parser = argparse.ArgumentParser(
         prog="clothlab",
@@ -32,6 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     assets.register(sub)
     textile.register(sub)
     analysis.register(sub)
+    lsr.register(sub)
     return parser
 
 

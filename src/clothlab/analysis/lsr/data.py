@@ -261,18 +261,23 @@ def _read_manifest(root: Path) -> dict[str, Any]:
     return manifest
 
 
-def load_pair_dataset(path: str | os.PathLike[str], *, verify: bool = True) -> PairDataset:
+def load_pair_dataset(
+    path: str | os.PathLike[str], *, verify: bool = True, images: bool = True
+) -> PairDataset:
     """Read and validate a dataset folder.
 
     Args:
         path: The folder written by :func:`write_pair_dataset`.
         verify: Check every file's sha256 against the manifest (reads each file twice).
+        images: Read the image shards; with ``False`` only the manifest and the tuples are
+            read and ``images`` is an empty ``(0, H, W, 3)`` array (the tuples' image indices
+            are then checked against the manifest's ``n_images`` only).
 
     Raises:
         PairDatasetError: Missing/corrupt manifest or files, checksum mismatch, or counts,
             image shape or indices that disagree with the manifest.
     """
-    root = Path(path)
+    root, read_images = Path(path), images
     m = _read_manifest(root)
     for name, digest in m["sha256"].items():
         if not (root / name).is_file():
@@ -280,7 +285,7 @@ def load_pair_dataset(path: str | os.PathLike[str], *, verify: bool = True) -> P
         if verify and _sha256(root / name) != digest:
             raise _fail(root, f"{name} does not match its sha256 in the manifest (corrupt)")
     chunks = []
-    for shard in m["shards"]:
+    for shard in m["shards"] if read_images else ():
         try:
             with np.load(root / shard["file"]) as z:
                 chunks.append(z["images"])
@@ -288,7 +293,7 @@ def load_pair_dataset(path: str | os.PathLike[str], *, verify: bool = True) -> P
             raise _fail(root, f"cannot read {shard['file']} ({exc})") from exc
     shape = list(m["image_shape"])
     images = np.concatenate(chunks) if chunks else np.zeros((0, *shape), np.uint8)
-    if len(images) != m["n_images"] or list(images.shape[1:]) != shape:
+    if (read_images and len(images) != m["n_images"]) or list(images.shape[1:]) != shape:
         raise _fail(
             root, f"images {images.shape} disagree with the manifest ({m['n_images']} × {shape})"
         )
@@ -304,7 +309,10 @@ def load_pair_dataset(path: str | os.PathLike[str], *, verify: bool = True) -> P
     if len(pairs) != m["n_pairs"]:
         raise _fail(root, f"pairs.jsonl has {len(pairs)} tuples, manifest says {m['n_pairs']}")
     try:
-        _check_inputs(images, pairs)
+        if read_images:
+            _check_inputs(images, pairs)
+        elif any(not (0 <= p.i1 < m["n_images"] and 0 <= p.i2 < m["n_images"]) for p in pairs):
+            raise ConfigError(f"a tuple indexes an image outside 0..{m['n_images'] - 1}")
     except ConfigError as exc:
         raise _fail(root, str(exc)) from exc
     return PairDataset(root, m, images, pairs)

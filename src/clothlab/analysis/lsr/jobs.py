@@ -1,0 +1,253 @@
+"""The ``clothlab lsr`` commands as functions: datasets, training, and what they share.
+
+One function per command (the CLI only parses flags and prints the returned summary):
+
+- :func:`dataset_stacking_job` (``lsr dataset stacking``): a box-stacking pair-dataset folder.
+- :func:`render_job` (``lsr render``): one stacking state as a PNG (a start or goal picture).
+- :func:`train_job` (``lsr train``): a mapping model run folder (resumable).
+- :func:`~clothlab.analysis.lsr.jobs_build.build_job` (``lsr build``),
+  :func:`~clothlab.analysis.lsr.jobs_plan.plan_job` (``lsr plan``) and
+  :func:`~clothlab.analysis.lsr.jobs_eval.eval_job` (``lsr eval``) live in their own modules.
+- :func:`dataset_folding_job` and :func:`fold_job` refuse with what is missing.
+
+Shared here: :class:`LsrSummary`, the per-task defaults (:data:`TASK_DEFAULTS`), the stacking
+state text form (``01|2|3``: columns left to right, box ids ground first, ``-`` for an empty
+column). Opening a trained run and the other shared helpers live in
+:mod:`~clothlab.analysis.lsr.jobs_run`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from clothlab.analysis.lsr.jobs_run import write_png
+from clothlab.errors import ClothlabError, ConfigError
+
+__all__ = [
+    "FOLDING_MISSING",
+    "TASK_DEFAULTS",
+    "LsrNotBuiltError",
+    "LsrSummary",
+    "dataset_folding_job",
+    "dataset_stacking_job",
+    "fold_job",
+    "format_state",
+    "parse_state",
+    "render_job",
+    "stacking_variant",
+    "task_defaults",
+    "train_job",
+]
+
+TASK_DEFAULTS: dict[str, dict[str, Any]] = {
+    "stacking-normal": {"c_max": 1, "tau_range": (0.0, 3.0), "directed": False},
+    "stacking-hard": {"c_max": 20, "tau_range": (0.0, 3.0), "directed": False},
+    "folding": {"c_max": 5, "tau_range": (0.0, 3.5), "directed": True},
+}
+"""Paper B's τ search settings per task; stacking moves are reversible, so undirected."""
+_OTHER_TASK = {"c_max": 1, "tau_range": (0.0, 3.0), "directed": True}
+
+FOLDING_MISSING = (
+    "the simulated T-shirt folding dataset — pairs of top-view images of the cloth before and "
+    "after one pick-and-place fold with u = (pick row, pick col, release row, release col, "
+    "height), about 37 % no-action pairs from perturbing the cloth (SPEC §9) — whose generator "
+    "in the simulator (a folding strategy driving the Pandas on the Newton cloth and rendering "
+    "the top camera) is not built yet (issue 8, the folding part of the Latent Space Roadmap)"
+)
+"""What ``lsr dataset folding`` and ``lsr fold`` are missing."""
+
+
+class LsrNotBuiltError(ClothlabError):
+    """A command of the LSR workflow that needs a part of clothlab that does not exist yet."""
+
+
+@dataclass(frozen=True)
+class LsrSummary:
+    """What a command did, for its report on the terminal."""
+
+    text: str
+    """Lines for the terminal."""
+    files: tuple[Path, ...]
+    """The files or folders written."""
+    ok: bool = True
+    """False when the command ran but did not achieve its aim (``lsr plan``: no path)."""
+
+
+def task_defaults(task: str | None) -> dict[str, Any]:
+    """c_max, τ range and edge direction for a dataset's ``task`` (Paper B's settings)."""
+    if task and task.startswith("folding"):
+        return TASK_DEFAULTS["folding"]
+    return TASK_DEFAULTS.get(task or "", _OTHER_TASK)
+
+
+def stacking_variant(task: str | None) -> str | None:
+    """``normal``/``hard`` for a ``stacking-<variant>`` task, else None."""
+    if task and task.startswith("stacking-"):
+        return task.removeprefix("stacking-")
+    return None
+
+
+def format_state(state: Any) -> str:
+    """A stacking state as text: ``01|2|-`` (columns left to right, box ids ground first)."""
+    return "|".join("".join(str(b) for b in col) or "-" for col in state)
+
+
+def parse_state(text: str) -> tuple:
+    """Inverse of :func:`format_state`; also accepts ``/`` between columns.
+
+    Raises:
+        ConfigError: Not three columns of box digits, or a state the stacking rules forbid.
+    """
+    from clothlab.analysis.lsr.stacking import check_state
+
+    cols = text.strip().replace("/", "|").split("|")
+    if len(cols) != 3 or not all(c == "-" or c.isdigit() for c in cols):
+        raise ConfigError(
+            f"a stacking state is three columns of box ids 0-3 (ground first) separated by "
+            f"'|', '-' for an empty column, e.g. '01|2|3' or '012|3|-'; got {text!r}"
+        )
+    return check_state(tuple(tuple(int(ch) for ch in c.strip("-")) for c in cols))
+
+
+def dataset_stacking_job(
+    out: str | os.PathLike[str],
+    *,
+    variant: str = "normal",
+    n_pairs: int = 2500,
+    no_action_fraction: float = 0.35,
+    image_size: int = 256,
+    seed: int = 0,
+    overwrite: bool = False,
+) -> LsrSummary:
+    """Render box-stacking training tuples into a pair-dataset folder (``lsr dataset stacking``).
+
+    Args:
+        out: The folder to write (must not exist unless ``overwrite``).
+        variant: ``normal`` or ``hard``.
+        n_pairs: Tuples (Paper B: 2500).
+        no_action_fraction: Share of no-action pairs (Paper B: 0.35).
+        image_size: Image side [px] (Paper B: 256).
+        seed: Seed of states, actions, noise and lighting.
+        overwrite: Replace an existing folder.
+    """
+    from clothlab.analysis.lsr.stacking_pairs import StackPairsCfg, write_stacking_dataset
+    from clothlab.analysis.lsr.stacking_render import StackRenderCfg
+
+    cfg = StackPairsCfg(
+        n_pairs=n_pairs,
+        no_action_fraction=no_action_fraction,
+        seed=seed,
+        render=StackRenderCfg(variant=variant, image_size=image_size),
+    )
+    folder = write_stacking_dataset(out, cfg, overwrite=overwrite)
+    m = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+    text = (
+        f"wrote {folder}: {m['n_pairs']} tuples of task {m['task']} ({m['n_action']} action, "
+        f"{m['n_no_action']} no-action), {m['n_images']} images of {image_size} px"
+    )
+    return LsrSummary(text, (folder,))
+
+
+def dataset_folding_job(*_: Any, **__: Any) -> LsrSummary:
+    """``lsr dataset folding``: not built yet.
+
+    Raises:
+        LsrNotBuiltError: Always; the message says what is missing.
+    """
+    raise LsrNotBuiltError(f"lsr dataset folding is not available yet: it needs {FOLDING_MISSING}")
+
+
+def fold_job(*_: Any, **__: Any) -> LsrSummary:
+    """``lsr fold``: not built yet.
+
+    Raises:
+        LsrNotBuiltError: Always; the message says what is missing.
+    """
+    raise LsrNotBuiltError(
+        f"lsr fold is not available yet. It needs (1) {FOLDING_MISSING}; (2) a run trained and "
+        "built on that dataset ('lsr train', 'lsr build'); (3) an executor that turns a proposed "
+        "(pick, release, height) action into a Panda pick-and-place in the cloth world and "
+        "re-plans from the new top-camera image"
+    )
+
+
+def render_job(
+    state: str,
+    out: str | os.PathLike[str],
+    *,
+    variant: str = "normal",
+    image_size: int = 256,
+    seed: int = 0,
+) -> LsrSummary:
+    """Render one stacking state (text form, see :func:`parse_state`) as a PNG."""
+    from clothlab.analysis.lsr.stacking_render import StackRenderCfg, render_state
+
+    s = parse_state(state)
+    img = render_state(s, seed, StackRenderCfg(variant=variant, image_size=image_size))
+    path = write_png(out, img)
+    text = f"wrote {path}: state {format_state(s)} ({variant}, {image_size} px)"
+    return LsrSummary(text, (path,))
+
+
+def train_job(
+    data_dir: str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    *,
+    kind: str = "vae",
+    latent: int = 12,
+    epochs: int = 500,
+    preset: str = "cpu",
+    width: int | None = None,
+    batch_size: int = 64,
+    device: str = "cpu",
+    seed: int = 0,
+    threads: int = 1,
+    action_term: bool = True,
+    resume: bool = True,
+    progress: bool = True,
+) -> LsrSummary:
+    """Train a mapping model on a pair dataset (``lsr train``); resumes an interrupted run.
+
+    The image size comes from the dataset's manifest. Other arguments map onto
+    :class:`~clothlab.analysis.lsr.losses.LSRTrainCfg` and the model preset
+    (:meth:`~clothlab.analysis.lsr.models.VAECfg.preset`); ``width`` overrides the preset's.
+    """
+    from clothlab.analysis.lsr.data import load_pair_dataset
+    from clothlab.analysis.lsr.losses import LSRTrainCfg
+    from clothlab.analysis.lsr.models import VAECfg
+    from clothlab.analysis.lsr.train import train_mapping
+
+    data = Path(data_dir).resolve()
+    manifest = load_pair_dataset(data, verify=False).manifest
+    overrides: dict[str, Any] = {
+        "kind": kind,
+        "latent_dim": latent,
+        "image_size": int(manifest["image_shape"][0]),
+    }
+    if width is not None:
+        overrides["width"] = width
+    if epochs < 1 or batch_size < 1:
+        raise ConfigError(f"epochs and batch size must be >= 1, got {epochs} and {batch_size}")
+    cfg = LSRTrainCfg(
+        model=VAECfg.preset(preset, **overrides),
+        epochs=epochs,
+        batch_size=batch_size,
+        device=device,
+        seed=seed,
+        threads=threads,
+        use_action_term=action_term,
+    )
+    run = train_mapping(data, cfg, out, resume=resume, progress=progress)
+    info = run.info
+    last = info["history"][-1] if info["history"] else {}
+    text = (
+        f"trained {kind} ({preset} preset, {info['parameters']:,} parameters, latent {latent}) on "
+        f"{info['data']['n_pairs']} tuples of {info['data']['task']}: {info['epochs_done']} "
+        f"epochs in {info['seconds']:.1f} s, final loss {last.get('loss', float('nan')):.4g}, "
+        f"d_m {info['dm']:.2f}; wrote {Path(out) / 'model.json'} and model.pt"
+    )
+    return LsrSummary(text, (Path(out) / "model.json", Path(out) / "model.pt"))

@@ -1,0 +1,448 @@
+"""``clothlab lsr …``: the Latent Space Roadmap workflow (Paper B) from data to plans.
+
+Thin: every command parses its flags, calls one job function of
+:mod:`clothlab.analysis.lsr.jobs` (or ``jobs_build``, ``jobs_plan``, ``jobs_eval``) and prints
+its summary. torch, OpenCV, networkx and scikit-learn load only when a command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from clothlab.errors import ConfigError
+
+_RUN_HELP = "a run folder written by 'clothlab lsr train'"
+_DEVICE_HELP = "torch device: cpu or cuda[:N] (default: the device the run was trained on)"
+_THREADS_HELP = "torch CPU threads, 0 = torch's setting (default 1)"
+_DATA_HELP = "the training dataset folder, if it moved since 'lsr train' (default: from model.json)"
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``lsr`` command group."""
+    p = sub.add_parser(
+        "lsr",
+        help="Latent Space Roadmap: pair datasets, mapping models, roadmaps, visual plans",
+        description="The Latent Space Roadmap (Paper B): render a pair dataset, train a mapping "
+        "model, build the roadmap and the action proposal network, plan between two images and "
+        "evaluate against the task's ground truth. See docs/lsr.md.",
+        epilog="Quick start: clothlab lsr dataset stacking --out data/ns; clothlab lsr train "
+        "data/ns --out runs/ns; clothlab lsr build runs/ns; clothlab lsr eval runs/ns",
+    )
+    group = p.add_subparsers(dest="lsr_command", metavar="SUBCOMMAND", required=True)
+    _register_dataset(group)
+    _register_render(group)
+    _register_train(group)
+    _register_build(group)
+    _register_plan(group)
+    _register_eval(group)
+    f = group.add_parser(
+        "fold",
+        help="execute a folding plan on the simulated cloth (not built yet)",
+        description="Not built yet: needs the simulated T-shirt folding dataset and an executor "
+        "of pick-and-place folds in the cloth world. The command says exactly what is missing.",
+    )
+    f.add_argument("run_dir", metavar="RUN", help=_RUN_HELP)
+    f.add_argument("--goal", required=True, metavar="IMG", help="goal image of the folded cloth")
+    f.set_defaults(run=_run_fold)
+
+
+def _register_dataset(group: argparse._SubParsersAction) -> None:
+    d = group.add_parser("dataset", help="write a pair dataset (I1, I2, a, u) folder")
+    kinds = d.add_subparsers(dest="dataset_kind", metavar="TASK", required=True)
+    s = kinds.add_parser(
+        "stacking",
+        help="box stacking: 4 boxes in a 3×3 grid, 288 states",
+        description="Render box-stacking tuples: an action pair shows a random state before and "
+        "after one legal move, a no-action pair one state twice; every render has its own "
+        "position noise (17 % of the cell pitch), 'hard' also similar textures and random "
+        "lighting. Writes DIR/manifest.json, DIR/pairs.jsonl and DIR/images/shard-*.npz.",
+        epilog="Example: clothlab lsr dataset stacking --variant hard --pairs 2500 --out data/hs",
+    )
+    s.add_argument(
+        "--variant",
+        default="normal",
+        choices=("normal", "hard"),
+        help="normal (distinct textures) or hard (similar textures, random light); default normal",
+    )
+    s.add_argument(
+        "--pairs",
+        type=int,
+        default=2500,
+        metavar="N",
+        help="tuples to render (default 2500, Paper B)",
+    )
+    s.add_argument(
+        "--no-action-fraction",
+        type=float,
+        default=0.35,
+        metavar="F",
+        help="share of no-action pairs (default 0.35, Paper B)",
+    )
+    s.add_argument(
+        "--image-size",
+        type=int,
+        default=256,
+        metavar="PX",
+        help="image side in px (default 256, Paper B; 64 for quick CPU runs)",
+    )
+    s.add_argument(
+        "--seed", type=int, default=0, metavar="N", help="seed of the whole set (default 0)"
+    )
+    s.add_argument("--overwrite", action="store_true", help="replace an existing DIR")
+    s.add_argument("--out", required=True, metavar="DIR", help="dataset folder to write")
+    s.set_defaults(run=_run_dataset_stacking)
+    f = kinds.add_parser(
+        "folding",
+        help="T-shirt folding in the simulator (not built yet)",
+        description="Not built yet: needs the simulator's folding generator (issue 8).",
+    )
+    f.add_argument("--out", metavar="DIR", help="dataset folder to write")
+    f.set_defaults(run=_run_dataset_folding)
+
+
+def _register_render(group: argparse._SubParsersAction) -> None:
+    r = group.add_parser(
+        "render",
+        help="one box-stacking state as a PNG (a start or goal image for 'lsr plan')",
+        description="Render one stacking state. STATE lists the three columns left to right, "
+        "box ids 0-3 from the ground up, '|' between columns and '-' for an empty one.",
+        epilog="Example: clothlab lsr render '01|2|3' --image-size 64 --out start.png",
+    )
+    r.add_argument("state", metavar="STATE", help="e.g. '01|2|3' or '012|-|3'")
+    r.add_argument("--variant", default="normal", choices=("normal", "hard"), help="default normal")
+    r.add_argument("--image-size", type=int, default=256, metavar="PX", help="default 256")
+    r.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the noise (default 0)")
+    r.add_argument("--out", required=True, metavar="PNG", help="image file to write")
+    r.set_defaults(run=_run_render)
+
+
+def _register_train(group: argparse._SubParsersAction) -> None:
+    t = group.add_parser(
+        "train",
+        help="train a mapping model (VAE, AE or Siamese) on a pair dataset; resumable",
+        description="Train the mapping module with Paper B's loss: reconstruction + β·KL (β "
+        "ramps 0 → 2 over 80 % of the epochs) + γ = 100 × the action term with the dynamic "
+        "d_m. Writes RUN/model.json (config, history), RUN/last.pt (checkpoint every 10 epochs) "
+        "and RUN/model.pt. Rerunning the same command resumes an interrupted run. On CPU the "
+        "cpu preset at 64 px takes about 18 s an epoch for 1000 tuples, at 256 px 5.5–9 min; "
+        "paper-scale training (500 epochs, 256 px) needs --device cuda.",
+        epilog="Example: clothlab lsr train data/ns --model vae --epochs 500 --device cuda "
+        "--out runs/ns",
+    )
+    t.add_argument("data", metavar="DIR", help="a folder written by 'clothlab lsr dataset'")
+    t.add_argument(
+        "--model",
+        default="vae",
+        choices=("vae", "ae", "siamese"),
+        help="vae (Paper B, default), ae, or siamese (encoder only)",
+    )
+    t.add_argument(
+        "--latent",
+        type=int,
+        default=12,
+        metavar="N",
+        help="latent dimension (default 12, Paper B's simulated tasks)",
+    )
+    t.add_argument(
+        "--epochs", type=int, default=500, metavar="N", help="epochs (default 500, Paper B)"
+    )
+    t.add_argument(
+        "--preset",
+        default="cpu",
+        choices=("cpu", "paper"),
+        help="network size: cpu (≈1.4 M parameters, default) or paper (≈54 M)",
+    )
+    t.add_argument(
+        "--width",
+        type=int,
+        metavar="N",
+        help="channels after the stem (default: the preset's, 8 or 32)",
+    )
+    t.add_argument("--batch-size", type=int, default=64, metavar="N", help="default 64")
+    t.add_argument(
+        "--no-action-term",
+        action="store_true",
+        help="train Paper B's baseline VAE without the action term",
+    )
+    t.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N")
+    t.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
+    t.add_argument(
+        "--seed", type=int, default=0, metavar="N", help="seed of weights and batches (default 0)"
+    )
+    t.add_argument(
+        "--restart", action="store_true", help="start from scratch instead of resuming RUN/last.pt"
+    )
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--out", required=True, metavar="RUN", help="run folder to write")
+    t.set_defaults(run=_run_train)
+
+
+def _register_build(group: argparse._SubParsersAction) -> None:
+    b = group.add_parser(
+        "build",
+        help="build the roadmap (τ by Algorithm 3 unless given) and train the APN",
+        description="Encode the training pairs, choose τ maximising the edges under at most "
+        "c_max components (Algorithm 3, scan + Brent) unless --tau is given, build the roadmap "
+        "(Algorithm 2) and train the action proposal network. Writes RUN/roadmap.json, RUN/apn/ "
+        "and RUN/build.json (τ search evaluations, |V|, |E|, components).",
+        epilog="Example: clothlab lsr build runs/hs --c-max 20 --tau-range 0,3",
+    )
+    b.add_argument("run_dir", metavar="RUN", help=_RUN_HELP)
+    b.add_argument("--tau", type=float, metavar="T", help="clustering threshold (skip the search)")
+    b.add_argument(
+        "--c-max",
+        type=int,
+        metavar="N",
+        help="most weakly connected components (default: 1 normal stacking, 20 hard "
+        "stacking, 5 folding)",
+    )
+    b.add_argument(
+        "--tau-range", metavar="LO,HI", help="τ search interval (default 0,3; folding 0,3.5)"
+    )
+    b.add_argument(
+        "--strategy",
+        default="scan+brent",
+        choices=("scan+brent", "brent", "exhaustive"),
+        help="τ search (default scan+brent; exhaustive finds the true optimum)",
+    )
+    d = b.add_mutually_exclusive_group()
+    d.add_argument(
+        "--directed",
+        dest="directed",
+        action="store_true",
+        default=None,
+        help="directed edges (default for tasks other than stacking)",
+    )
+    d.add_argument(
+        "--undirected",
+        dest="directed",
+        action="store_false",
+        help="undirected edges (default for stacking: its moves are reversible)",
+    )
+    b.add_argument(
+        "--apn-epochs",
+        type=int,
+        default=500,
+        metavar="N",
+        help="APN training epochs (default 500, Paper B)",
+    )
+    b.add_argument("--seed", type=int, default=0, metavar="N", help="APN seed (default 0)")
+    b.add_argument("--data", metavar="DIR", help=_DATA_HELP)
+    b.add_argument("--device", help=_DEVICE_HELP)
+    b.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
+    b.set_defaults(run=_run_build)
+
+
+def _register_plan(group: argparse._SubParsersAction) -> None:
+    p = group.add_parser(
+        "plan",
+        help="all shortest visual action plans between a start and a goal image",
+        description="Encode the start and goal images, take their nearest roadmap nodes, find "
+        "every shortest path, decode its nodes and propose each step's action with the APN. "
+        "Writes DIR/path-NNN.png (one strip per path: start, decoded states with the actions "
+        "drawn, goal) and DIR/plan.json. Exit status 1 when no path is found.",
+        epilog="Example: clothlab lsr plan runs/ns --start s.png --goal g.png --out plans/1",
+    )
+    p.add_argument("run_dir", metavar="RUN", help="a run folder after 'clothlab lsr build'")
+    p.add_argument("--start", required=True, metavar="IMG", help="start image (PNG, JPEG, …)")
+    p.add_argument("--goal", required=True, metavar="IMG", help="goal image")
+    p.add_argument(
+        "--max-paths",
+        type=int,
+        default=0,
+        metavar="N",
+        help="draw at most N paths (default 0 = all)",
+    )
+    p.add_argument(
+        "--fallback",
+        type=int,
+        default=3,
+        metavar="N",
+        help="further nodes per end tried when the nearest are not joined (3)",
+    )
+    p.add_argument("--data", metavar="DIR", help=_DATA_HELP)
+    p.add_argument("--device", help=_DEVICE_HELP)
+    p.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.set_defaults(run=_run_plan)
+
+
+def _register_eval(group: argparse._SubParsersAction) -> None:
+    e = group.add_parser(
+        "eval",
+        help="score a built stacking run beside Paper B's numbers",
+        description="Plans between random hold-out start/goal pairs, judged on the decoded "
+        "images by the stacking rules and the template state classifier: % all, % any, "
+        "% trans; homogeneity, completeness, silhouette; |V|, |E|, c_e; covered-region "
+        "fractions of hold-out and out-of-distribution observations. Writes RUN/eval.json "
+        "and RUN/eval.md.",
+        epilog="Example: clothlab lsr eval runs/ns --pairs 1000",
+    )
+    e.add_argument("run_dir", metavar="RUN", help="a run folder after 'clothlab lsr build'")
+    e.add_argument(
+        "--holdout",
+        metavar="DIR",
+        help="hold-out pair dataset (default: render --holdout-pairs fresh tuples)",
+    )
+    e.add_argument(
+        "--pairs",
+        type=int,
+        default=1000,
+        metavar="N",
+        help="random start/goal pairs (default 1000, Paper B)",
+    )
+    e.add_argument(
+        "--holdout-pairs",
+        type=int,
+        default=1250,
+        metavar="N",
+        help="tuples rendered without --holdout (default 1250 = 2500 images)",
+    )
+    e.add_argument(
+        "--ood",
+        type=int,
+        default=500,
+        metavar="N",
+        help="out-of-distribution renders (other variant), 0 = none (default 500)",
+    )
+    e.add_argument(
+        "--seed", type=int, default=0, metavar="N", help="seed of pairs and renders (default 0)"
+    )
+    e.add_argument("--data", metavar="DIR", help=_DATA_HELP)
+    e.add_argument("--device", help=_DEVICE_HELP)
+    e.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
+    e.set_defaults(run=_run_eval)
+
+
+def _tau_range(text: str | None) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        lo, hi = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(f"--tau-range takes LO,HI (two numbers), got {text!r}") from None
+    return lo, hi
+
+
+def _run_dataset_stacking(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs import dataset_stacking_job
+
+    print(
+        dataset_stacking_job(
+            args.out,
+            variant=args.variant,
+            n_pairs=args.pairs,
+            no_action_fraction=args.no_action_fraction,
+            image_size=args.image_size,
+            seed=args.seed,
+            overwrite=args.overwrite,
+        ).text
+    )
+    return 0
+
+
+def _run_dataset_folding(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs import dataset_folding_job
+
+    print(dataset_folding_job(args.out).text)  # raises
+    return 0
+
+
+def _run_render(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs import render_job
+
+    print(
+        render_job(
+            args.state, args.out, variant=args.variant, image_size=args.image_size, seed=args.seed
+        ).text
+    )
+    return 0
+
+
+def _run_train(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs import train_job
+
+    print(
+        train_job(
+            args.data,
+            args.out,
+            kind=args.model,
+            latent=args.latent,
+            epochs=args.epochs,
+            preset=args.preset,
+            width=args.width,
+            batch_size=args.batch_size,
+            device=args.device,
+            seed=args.seed,
+            threads=args.threads,
+            action_term=not args.no_action_term,
+            resume=not args.restart,
+            progress=not args.quiet,
+        ).text
+    )
+    return 0
+
+
+def _run_build(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs_build import build_job
+
+    print(
+        build_job(
+            args.run_dir,
+            tau=args.tau,
+            c_max=args.c_max,
+            tau_range=_tau_range(args.tau_range),
+            directed=args.directed,
+            strategy=args.strategy,
+            apn_epochs=args.apn_epochs,
+            data_dir=args.data,
+            device=args.device,
+            seed=args.seed,
+            threads=args.threads,
+        ).text
+    )
+    return 0
+
+
+def _run_plan(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs_plan import plan_job
+
+    summary = plan_job(
+        args.run_dir,
+        args.start,
+        args.goal,
+        args.out,
+        max_paths=args.max_paths,
+        fallback=args.fallback,
+        data_dir=args.data,
+        device=args.device,
+        threads=args.threads,
+    )
+    print(summary.text)
+    return 0 if summary.ok else 1
+
+
+def _run_eval(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs_eval import eval_job
+
+    print(
+        eval_job(
+            args.run_dir,
+            holdout=args.holdout,
+            n_pairs=args.pairs,
+            holdout_pairs=args.holdout_pairs,
+            n_ood=args.ood,
+            seed=args.seed,
+            data_dir=args.data,
+            device=args.device,
+            threads=args.threads,
+        ).text
+    )
+    return 0
+
+
+def _run_fold(args: argparse.Namespace) -> int:
+    from clothlab.analysis.lsr.jobs import fold_job
+
+    print(fold_job(args.run_dir, args.goal).text)  # raises
+    return 0

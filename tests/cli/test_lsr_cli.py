@@ -1,0 +1,127 @@
+"""``clothlab lsr …`` on a tiny stacking run (32 px, 40 tuples, 2 epochs): every command runs."""
+
+import json
+
+import pytest
+
+from clothlab.cli.main import main
+
+
+@pytest.fixture(scope="module")
+def root(tmp_path_factory):
+    return tmp_path_factory.mktemp("lsrcli")
+
+
+@pytest.fixture(scope="module")
+def data(root):
+    argv = ["lsr", "dataset", "stacking", "--variant", "hard", "--pairs", "40",
+            "--image-size", "32", "--seed", "1", "--out", str(root / "data")]  # fmt: skip
+    assert main(argv) == 0
+    return root / "data"
+
+
+@pytest.fixture(scope="module")
+def run(root, data):
+    out = root / "run"
+    argv = ["lsr", "train", str(data), "--model", "vae", "--latent", "8", "--epochs", "2",
+            "--width", "4", "--batch-size", "16", "--quiet", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    argv = ["lsr", "build", str(out), "--c-max", "12", "--tau-range", "0,50",
+            "--strategy", "exhaustive", "--apn-epochs", "10"]  # fmt: skip
+    assert main(argv) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def images(root):
+    for name, state in (("s", "012|3|-"), ("g", "0|1|23")):
+        argv = ["lsr", "render", state, "--variant", "hard", "--image-size", "32",
+                "--out", str(root / f"{name}.png")]  # fmt: skip
+        assert main(argv) == 0
+    return root / "s.png", root / "g.png"
+
+
+def test_dataset_writes_the_folder(data, capsys):
+    manifest = json.loads((data / "manifest.json").read_text())
+    assert manifest["task"] == "stacking-hard" and manifest["n_pairs"] == 40
+    assert manifest["image_shape"] == [32, 32, 3] and manifest["n_no_action"] == 14
+
+
+def test_train_and_build_write_the_run(run, capsys):
+    info = json.loads((run / "model.json").read_text())
+    assert info["finished"] and info["cfg"]["model"]["latent_dim"] == 8
+    build = json.loads((run / "build.json").read_text())
+    assert build["search"]["c_max"] == 12 and build["search"]["upper"] == 50.0
+    assert (run / "roadmap.json").is_file() and (run / "apn" / "apn.pt").is_file()
+    assert build["roadmap_cfg"]["directed"] is False
+
+
+def test_build_with_a_given_tau_and_directed(run, tmp_path, capsys):
+    assert main(["lsr", "build", str(run), "--tau", "0", "--directed", "--apn-epochs", "2"]) == 0
+    build = json.loads((run / "build.json").read_text())
+    assert build["tau"] == 0.0 and build["tau_source"] == "given" and build["evaluations"] == []
+    assert build["roadmap_cfg"]["directed"] is True
+    assert "τ = 0" in capsys.readouterr().out
+    argv = ["lsr", "build", str(run), "--c-max", "12", "--tau-range", "0,50",
+            "--strategy", "exhaustive", "--apn-epochs", "10"]  # fmt: skip
+    assert main(argv) == 0  # back to the fixture's roadmap
+
+
+def test_plan_writes_strips(run, images, root, capsys):
+    argv = ["lsr", "plan", str(run), "--start", str(images[0]), "--goal", str(images[1]),
+            "--out", str(root / "plan")]  # fmt: skip
+    rc = main(argv)
+    rec = json.loads((root / "plan" / "plan.json").read_text())
+    assert rc == (0 if rec["found"] else 1)
+    assert all((root / "plan" / p["image"]).is_file() for p in rec["paths"])
+    assert rec["start"]["state"] == "012|3|-"
+
+
+def test_eval_writes_json_and_markdown(run, capsys):
+    argv = ["lsr", "eval", str(run), "--pairs", "15", "--holdout-pairs", "8", "--ood", "4"]
+    assert main(argv) == 0
+    rec = json.loads((run / "eval.json").read_text())
+    assert rec["task"] == "stacking-hard" and rec["report"]["paths"]["n_pairs"] == 15
+    assert "92.1 ± 2.9" in (run / "eval.md").read_text()
+    assert "% any" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["lsr", "fold", "RUN", "--goal", "g.png"], "folding dataset"),
+        (["lsr", "dataset", "folding"], "issue 8"),
+        (["lsr", "train", "no-such-dir", "--out", "x"], "no manifest.json"),
+        (["lsr", "render", "0123|-|-", "--out", "x.png"], "at most 3"),
+        (["lsr", "build", "no-such-run"], "model.json"),
+    ],
+)
+def test_bad_input_exits_2_with_a_message(argv, needle, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, capsys):
+    assert main(["lsr", "build", str(run), "--tau-range", "3"]) == 2
+    assert "LO,HI" in capsys.readouterr().err
+    assert main(["lsr", "build", str(run), "--tau", "1", "--c-max", "2"]) == 2
+    assert "either --tau" in capsys.readouterr().err
+    argv = ["lsr", "train", str(root / "data"), "--epochs", "1", "--width", "4", "--quiet",
+            "--out", str(tmp_path / "r")]  # fmt: skip
+    assert main(argv) == 0
+    argv = ["lsr", "plan", str(tmp_path / "r"), "--start", str(images[0]),
+            "--goal", str(images[1]), "--out", str(tmp_path / "p")]  # fmt: skip
+    assert main(argv) == 2
+    assert "lsr build" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("cmd", ["dataset stacking", "train", "build", "plan", "eval", "fold"])
+def test_help_lists_defaults(cmd, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["lsr", *cmd.split(), "--help"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out
+    assert "usage: clothlab lsr" in out
+    if cmd in ("dataset stacking", "train", "eval"):
+        assert "default" in out
