@@ -182,8 +182,11 @@ def _times(results: dict[str, Any]) -> list[Block]:
 
 
 def _provenance(prov: dict[str, Any]) -> list[Block]:
-    def short(value: Any) -> str:
-        return "not recorded" if value is None else dumps_json(value, indent=None)
+    def short(value: Any, limit: int = 240) -> str:
+        if value is None:
+            return "not recorded"
+        text = dumps_json(value, indent=None)
+        return text if len(text) <= limit else text[:limit] + " … (the full record below)"
 
     items = [f"{k}: {short(prov.get(k))}" for k in PROVENANCE_KEYS[:-1]]
     items.append("config: in the record below" if "config" in prov else "config: not recorded")
