@@ -36,6 +36,7 @@ from clothlab.analysis.textile_data import (
     evaluate_splits,
     repeated_splits,
 )
+from clothlab.analysis.torch_threads import torch_threads
 from clothlab.errors import ConfigError, UnknownNameError
 from clothlab.textile.datasets import Dataset, split_by_sample
 
@@ -227,20 +228,6 @@ class TrainedCNN:
     def predict(self, data: Dataset | np.ndarray) -> np.ndarray:
         """``(N,)`` predicted class names."""
         return np.asarray(self.classes)[self.predict_index(data)]
-
-
-@contextmanager
-def torch_threads(n: int):
-    """Run the block with ``n`` torch CPU threads (0: leave as is); restore afterwards."""
-    import torch
-
-    prev = torch.get_num_threads()
-    if n:
-        torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(prev)
 
 
 @contextmanager

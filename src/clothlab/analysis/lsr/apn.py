@@ -237,13 +237,10 @@ def train_apn(
     xs = torch.as_tensor((x - stats["x_mean"]) / np.asarray(stats["x_std"]), dtype=torch.float32)
     ys = torch.as_tensor((y - stats["y_mean"]) / np.asarray(stats["y_std"]), dtype=torch.float32)
     xs, ys = xs.to(dev), ys.to(dev)
-    threads = torch.get_num_threads()
-    if cfg.cpu_threads is not None:
-        torch.set_num_threads(cfg.cpu_threads)
-    try:
+    from clothlab.analysis.torch_threads import torch_threads
+
+    with torch_threads(cfg.cpu_threads):
         net, history = _fit(cfg, xs, ys, dev)
-    finally:
-        torch.set_num_threads(threads)
     return ApnModel(cfg, net, stats, history)
 
 

@@ -14,37 +14,16 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from clothlab.analysis.torch_threads import torch_threads
 from clothlab.errors import ConfigError
 
 __all__ = ["OpenRun", "open_run", "pair_arrays", "read_image", "torch_threads", "write_png"]
-
-
-@contextmanager
-def torch_threads(n: int) -> Iterator[None]:
-    """Run the block with ``n`` torch CPU threads (0: torch's setting), restored afterwards.
-
-    One thread is the default of every ``lsr`` command: the networks are small, and on a busy
-    2-core machine two threads made decoding one 32-px image 180× slower (0.46 s against 2.6 ms).
-    """
-    import torch
-
-    if n < 0:
-        raise ConfigError(f"threads must be >= 0 (0: torch's setting), got {n}")
-    prev = torch.get_num_threads()
-    if n:
-        torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(prev)
 
 
 def write_png(path: str | os.PathLike[str], rgb: np.ndarray) -> Path:

@@ -21,7 +21,6 @@ import hashlib
 import json
 import os
 import time
-from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -37,6 +36,7 @@ from clothlab.analysis.lsr.losses import (
     update_dm,
 )
 from clothlab.analysis.lsr.models import VAECfg, build_mapping_model, parameter_count
+from clothlab.analysis.torch_threads import torch_threads
 from clothlab.errors import ConfigError
 
 __all__ = ["RUN_FORMAT", "MappingRun", "decode", "encode", "load_run", "train_mapping"]
@@ -70,19 +70,6 @@ def _device(name: str) -> Any:
     if not (name == "cpu" or name.startswith("cuda")):
         raise ConfigError(f"device must be 'cpu' or 'cuda[:k]', got {name!r}")
     return torch.device(name)
-
-
-@contextmanager
-def _threads(n: int):
-    import torch
-
-    prev = torch.get_num_threads()
-    if n:
-        torch.set_num_threads(n)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(prev)
 
 
 def _cfg_from_json(d: dict[str, Any]) -> LSRTrainCfg:
@@ -183,7 +170,7 @@ def train_mapping(
         json.dumps(data.manifest["sha256"], sort_keys=True).encode()
     ).hexdigest()
     ckpt_path = out / "last.pt"
-    with torch.random.fork_rng(devices=[]), _threads(cfg.threads):
+    with torch.random.fork_rng(devices=[]), torch_threads(cfg.threads):
         torch.manual_seed(cfg.seed)
         model = build_mapping_model(cfg.model).to(device)
         opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
