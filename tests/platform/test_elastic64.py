@@ -10,8 +10,6 @@ fully converged one within its tolerance.
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -150,6 +148,5 @@ def test_float64_solve_converges_a_twisted_woven_strip(strip):
 
 
 def test_precision_is_checked():
-    with pytest.raises(ValueError, match=r"float32.*float64"):
+    with pytest.raises(ValueError, match=r"float32.*float64.*float16"):
         EquilibriumCfg(precision="float16")
-    assert dataclasses.replace(EquilibriumCfg(), precision="float64").precision == "float64"

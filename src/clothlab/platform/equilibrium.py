@@ -178,6 +178,11 @@ class Equilibrium:
         return self.torques_Nm[group] + np.cross(lever, self.forces_N[group])
 
 
+def _descends(d: np.ndarray | None, g: np.ndarray) -> bool:
+    """Is ``d`` a finite step along which the potential (gradient ``−g``) goes down?"""
+    return d is not None and bool(np.all(np.isfinite(d))) and float(g @ d) > 0.0
+
+
 def _norm(r: np.ndarray, fixed: np.ndarray) -> float:
     """Euclidean norm of the residual forces on the free degrees of freedom [N]."""
     return float(np.linalg.norm(np.where(fixed, 0.0, r)))
@@ -407,21 +412,15 @@ class EquilibriumSolver:
             scale = float(np.abs(hess.diagonal()).mean()) or 1.0
             eye = sparse.identity(hess.shape[0], format="csc")
             lam = lam / 4.0 if lam > 1e-9 else 0.0
-            if lam == 0.0 and d is not None and np.all(np.isfinite(d)) and g @ d > 0.0:
-                pass  # the Newton step descends: take it
-            else:
-                lam = max(lam, 1e-8)
-                d = None
-            for _ in range(40 if d is None else 0):
-                try:
-                    d = splu((hess + lam * scale * eye).tocsc()).solve(g)
-                    if np.all(np.isfinite(d)) and g @ d > 0.0:
+            if lam > 0.0 or not _descends(d, g):  # damp until the step goes downhill
+                d, lam = None, max(lam, 1e-8)
+                for _ in range(40):
+                    with contextlib.suppress(RuntimeError):  # singular
+                        d = splu((hess + lam * scale * eye).tocsc()).solve(g)
+                    if _descends(d, g):
                         break
-                except RuntimeError:  # singular
-                    pass
-                lam = max(4.0 * lam, 1e-8)
-            else:
-                if d is None or not np.all(np.isfinite(d)) or g @ d <= 0.0:
+                    d, lam = None, 4.0 * lam
+                if d is None:
                     break  # no descent direction at any damping
             step, slope = 1.0, float(g @ d)
             for _ in range(30):
@@ -452,7 +451,7 @@ class EquilibriumSolver:
         tol = self.cfg.reaction_tolerance_n
         if tol is None:
             return True
-        if d is None or not np.all(np.isfinite(d)) or g @ d <= 0.0:
+        if not _descends(d, g):
             return False  # no descending Newton step: not near a minimum
         change = (stiff[:, free] @ d).reshape(-1, 3)  # Δ(elastic force) on every vertex
         for idx in self._groups_now.values():

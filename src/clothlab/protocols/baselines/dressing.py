@@ -97,6 +97,8 @@ class StrategyDressing(Strategy):
     """Pause after each step, sensing [s]."""
     clearance_m = 0.012
     """The hands stay this far from the head's surface [m]."""
+    _commanded: tuple[np.ndarray, float, float] | None = None
+    """The last formation sent (centre, opening, yaw); ``run`` resets it per trial."""
     retreat_step_m = 0.02
     """A restart first backs the team straight up in steps of this [m]."""
     release_wait_s = 1.5
