@@ -3,9 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.clothlab-installed
+RAY_STAMP := $(VENV)/.clothlab-ray-installed
 OUT    ?= out/demo
 
-.PHONY: install demo test test-all bench lint format lock clean
+.PHONY: install ray demo test test-all bench lint format lock clean
 
 $(STAMP): requirements.lock pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -15,13 +16,19 @@ $(STAMP): requirements.lock pyproject.toml
 
 install: $(STAMP) ## create .venv and install the pinned dependencies and clothlab
 
+$(RAY_STAMP): $(STAMP) requirements-ray.lock
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r requirements-ray.lock
+	@touch $(RAY_STAMP)
+
+ray: $(RAY_STAMP) ## add the optional Ray executor (--executor ray; docs/scaling.md) to .venv
+
 demo: install ## a short protocol suite and every start configuration (CPU, coarse); says where
 	$(BIN)/clothlab demo --out $(OUT)
 
 test: install ## the fast test suite (what CI runs)
 	$(BIN)/python -m pytest
 
-test-all: install ## everything but GPU tests, the slow ones included (installs chromium, LibreOffice if missing)
+test-all: install ray ## everything but GPU tests, the slow ones included (installs Ray, chromium, LibreOffice if missing)
 	@command -v chromium >/dev/null || (apt-get install -y -q chromium >/dev/null || \
 		sudo apt-get install -y -q chromium >/dev/null || echo "chromium not installed: the browser test will fail")
 	@command -v soffice >/dev/null || (apt-get install -y -q --no-install-recommends libreoffice-calc >/dev/null || \
@@ -29,7 +36,8 @@ test-all: install ## everything but GPU tests, the slow ones included (installs 
 		echo "LibreOffice not installed: the spreadsheet recompute test will fail")
 	$(BIN)/python -m pytest -m "not gpu"
 
-bench: install ## cloth throughput, held-cloth sensing, control cost, a dressing trial step, textile actions; results under benchmarks/results/
+bench: install ## the harness (every scenario as a ratio to bare VBD), then the detailed benchmarks; results under benchmarks/results/
+	$(BIN)/python benchmarks/harness.py --trial
 	$(BIN)/python benchmarks/cloth_throughput.py
 	$(BIN)/python benchmarks/held_towel_sensing.py
 	$(BIN)/python benchmarks/control_tick.py
@@ -44,8 +52,9 @@ format: install
 	$(BIN)/ruff format src tests benchmarks
 	$(BIN)/ruff check --fix src tests benchmarks
 
-lock: install ## rewrite requirements.lock from the current .venv
-	$(BIN)/python -m pip freeze --exclude-editable | grep -v '^clothlab' > requirements.lock.new
+lock: install ## rewrite requirements.lock from the current .venv (Ray's packages stay in requirements-ray.lock)
+	$(BIN)/python -m pip freeze --exclude-editable | grep -v '^clothlab' | \
+		grep -vxFf requirements-ray.lock > requirements.lock.new
 	mv requirements.lock.new requirements.lock
 
 clean:

@@ -1,7 +1,7 @@
 import subprocess
 import sys
 
-HEAVY = ("warp", "newton", "torch", "mujoco", "pinocchio", "cv2", "h5py", "sklearn")
+HEAVY = ("warp", "newton", "torch", "mujoco", "pinocchio", "cv2", "h5py", "sklearn", "ray")
 
 
 def test_import_clothlab_is_cheap():

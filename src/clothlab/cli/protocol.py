@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from clothlab.cli.executor_args import add_executor_args, executor_settings
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``protocol`` command group."""
@@ -47,10 +49,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
     run.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
-    run.add_argument("--workers", type=int, default=1, help="parallel trial processes")
     run.add_argument("--out", required=True, metavar="DIR", help="run folder")
     run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_executor_args(run, "trial")
     run.set_defaults(run=run_run)
     rep = group.add_parser(
         "report",
@@ -101,6 +103,7 @@ def run_run(args: argparse.Namespace) -> int:
     from clothlab.protocols.tasks import get_protocol
 
     spec = get_protocol(args.task)
+    where = executor_settings(args)
     obj, measures = _object(args, spec)
     cfg = RunCfg(
         task=args.task, start=args.start, object_name=obj,
@@ -120,7 +123,9 @@ def run_run(args: argparse.Namespace) -> int:
             bar.refresh()
 
     try:
-        sheet = run_subtask(cfg, Path(args.out), overwrite=args.overwrite, progress=progress)
+        sheet = run_subtask(
+            cfg, Path(args.out), overwrite=args.overwrite, progress=progress, **where
+        )
     finally:
         if bar is not None:
             bar.close()

@@ -6,6 +6,8 @@ import argparse
 import json
 from pathlib import Path
 
+from clothlab.cli.executor_args import add_executor_args, executor_settings
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``textile`` command group."""
@@ -56,9 +58,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="the --quick strip and solves (4 cm cells, 20 Hz) with the full protocol on the "
         "chosen samples and repetitions: a pilot dataset in a fraction of the time",
     )
-    c.add_argument("--workers", type=int, default=1, help="processes, one sample each (1)")
     c.add_argument("--no-can", action="store_true", help="skip the CAN stream")
     c.add_argument("--out", required=True, metavar="DIR", help="collection directory")
+    add_executor_args(c, "sample")
     c.set_defaults(run=run_collect)
 
     e = group.add_parser(
@@ -109,6 +111,7 @@ def run_collect(args: argparse.Namespace) -> int:
     from clothlab.textile.experiment import ExperimentCfg
     from clothlab.textile.samples import select_samples
 
+    where = executor_settings(args)
     cfg = quick_cfg() if args.quick else ExperimentCfg()
     if args.coarse and not args.quick:
         quick = quick_cfg()
@@ -119,7 +122,7 @@ def run_collect(args: argparse.Namespace) -> int:
         cfg = replace(cfg, can=False)
     samples = select_samples("quick" if args.quick else args.set, args.samples)
     out = Path(args.out)
-    reports = collect(out, samples, cfg, workers=args.workers)
+    reports = collect(out, samples, cfg, workers=args.workers, **where)
     summary = json.loads((out / "summary.json").read_text())
     print(f"{len(reports)} samples collected now; {len(summary['samples'])} in {out}")
     for name, c in summary["classes"].items():

@@ -13,7 +13,10 @@ Layout of a run folder::
 
 Resumable: a trial whose ``result.json`` exists is not run again, and every file is written
 atomically, so an interrupted run continues where it stopped and loses nothing finished.
-Trials can run in parallel processes (``workers``); their seeds do not depend on the order.
+Trials can run in parallel processes (``workers``) or as Ray tasks (``executor="ray"``, see
+docs/scaling.md); their seeds do not depend on the order. A trial run elsewhere than in this
+process comes back packed (its files as bytes) and this process, the driver, puts its folder
+in place in one rename, so the layout is the same whichever executor ran it.
 """
 
 from __future__ import annotations
@@ -54,7 +57,8 @@ class RunCfg:
     seed: int = 0
     """Run seed; trial ``k`` gets ``SeedSequence([seed, k])`` [-]."""
     workers: int = 1
-    """Trials run in parallel processes [-]."""
+    """Trials run at once: local processes, or the CPUs of a local Ray instance (not part
+    of the run's identity: a run resumes with any number) [-]."""
     video_every_s: float = 0.1
     """Time between video frames [s]."""
     head: str | None = None
@@ -206,6 +210,27 @@ def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     return result.to_dict()
 
 
+def run_trial_packed(cfg: RunCfg, trial: int) -> dict[str, bytes]:
+    """Run one trial in a temporary folder; returns its files as ``{relative path: bytes}``.
+
+    What a worker process or Ray task sends back; :func:`unpack_trial` writes it.
+    """
+    import tempfile
+
+    from clothlab.platform.packed import pack_folder
+
+    with tempfile.TemporaryDirectory(prefix="clothlab-trial-") as tmp:
+        run_trial(cfg, trial, Path(tmp))
+        return pack_folder(trial_dir(Path(tmp), trial))
+
+
+def unpack_trial(out: Path, trial: int, files: dict[str, bytes]) -> Path:
+    """Put a packed trial's folder in place atomically (``result.json`` last, one rename)."""
+    from clothlab.platform.packed import unpack_folder
+
+    return unpack_folder(files, trial_dir(out, trial), last=RESULT_FILE)
+
+
 def illustrate(rec, folder: Path) -> None:
     """The pictures of a trial, from its recording: fold snapshots, grasps, forces."""
     from clothlab.platform.table import TableCfg
@@ -267,15 +292,30 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
 
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
-                progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:  # fmt: skip
+                progress: Callable[[int, int], None] | None = None, executor: str = "local",
+                address: str | None = None) -> dict[str, Any]:  # fmt: skip
     """Run (or resume) every trial of a sub-task, then write its score sheets.
+
+    Args:
+        cfg: The run.
+        out: The run folder (created; resumed if it holds this run).
+        overwrite: Discard the trials already in ``out``.
+        progress: Called with ``(finished trials, trials)`` after each trial.
+        executor: ``local`` (this process, or ``cfg.workers`` processes) or ``ray`` (one Ray
+            task per trial; ``cfg.workers`` CPUs of a local instance unless ``address``).
+            How trials are run is not part of the run: a run resumes under any executor.
+        address: The Ray cluster (``auto`` or ``HOST:PORT``), only with ``ray``.
 
     Returns:
         The canonical score sheet.
     """
     import shutil
+    from functools import partial
+
+    from clothlab.platform.executors import get_executor
 
     out = Path(out)
+    pool = get_executor(executor, cfg.workers, address)  # refuse bad settings before writing
     if overwrite and (out / "trials").exists():
         shutil.rmtree(out / "trials")
     _check_run_file(out, cfg, overwrite)
@@ -283,19 +323,16 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
     done = cfg.trials - len(todo)
     if progress:
         progress(done, cfg.trials)
-    if cfg.workers == 1 or len(todo) <= 1:
-        for k in todo:
+    if executor == "local" and (cfg.workers == 1 or len(todo) <= 1):
+        for k in todo:  # in this process, writing straight into the run folder
             run_trial(cfg, k, out)
             done += 1
             if progress:
                 progress(done, cfg.trials)
-    else:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(cfg.workers, mp_context=mp.get_context("spawn")) as pool:
-            for future in as_completed([pool.submit(run_trial, cfg, k, out) for k in todo]):
-                future.result()
+    elif todo:  # (a cluster is not contacted for nothing)
+        with pool:
+            for k, files in pool.map_unordered(partial(run_trial_packed, cfg), todo):
+                unpack_trial(out, k, files)
                 done += 1
                 if progress:
                     progress(done, cfg.trials)

@@ -5,7 +5,8 @@
 is done, and ``summary.json`` (per-sample diagnostics, per-class peak forces and torques) at the
 end. A run that is interrupted loses at most the samples in progress; run it again with the same
 ``--out`` and it skips the finished ones. A directory made with other settings is refused, so
-a collection never mixes two experiments.
+a collection never mixes two experiments. Samples can run in local processes or as Ray tasks
+(``executor="ray"``, docs/scaling.md); they return their traces and this process writes them.
 """
 
 from __future__ import annotations
@@ -182,53 +183,52 @@ def _jsonable(d: dict) -> dict:
 
 
 def collect(out_dir: Path, samples: Sequence[TextileSampleCfg], cfg: ExperimentCfg,
-            workers: int = 1, show_progress: bool = True) -> list[SampleReport]:  # fmt: skip
+            workers: int = 1, show_progress: bool = True, executor: str = "local",
+            address: str | None = None) -> list[SampleReport]:  # fmt: skip
     """Run every unfinished sample and write the collection directory.
 
     Args:
         out_dir: The collection directory (created; resumed if it exists).
         samples: The samples to run.
         cfg: Experiment settings.
-        workers: Processes to spread samples over (each runs whole samples).
+        workers: Processes to spread samples over (each runs whole samples), or the CPUs of a
+            local Ray instance.
         show_progress: Draw a progress bar on stderr.
+        executor: ``local`` (this process or ``workers`` processes) or ``ray`` (one Ray task
+            per sample; see docs/scaling.md). This process saves every sample either way.
+        address: The Ray cluster (``auto`` or ``HOST:PORT``), only with ``ray``.
 
     Returns:
         The reports of the samples run now (finished ones are skipped).
     """
+    from functools import partial
+
     from tqdm import tqdm
 
+    from clothlab.platform.executors import get_executor
+
     out_dir = Path(out_dir)
-    if workers < 1:
-        raise ConfigError(f"workers must be >= 1, got {workers}")
+    pool = get_executor(executor, workers, address)  # refuse bad settings before writing
     _check_or_write_meta(out_dir, cfg)
     todo = [s for s in samples if not sample_path(out_dir, s.sample_id).is_file()]
     per_sample = len(action_schedule(cfg.reps, cfg.regrasp_every))
     bar = tqdm(total=len(todo) * per_sample, unit="action", disable=not show_progress,
                desc=f"textile ({len(samples) - len(todo)} of {len(samples)} done)")  # fmt: skip
     reports = []
-    if workers == 1:
+    if executor == "local" and workers == 1:
         for s in todo:
             traces, report = run_sample(s, cfg, progress=lambda: bar.update(1))
             traces.save(sample_path(out_dir, s.sample_id))
             reports.append(report)
-    else:
-        import multiprocessing as mp
-
-        with mp.get_context("spawn").Pool(workers) as pool:
-            jobs = [(s, cfg, str(out_dir)) for s in todo]
-            for report in pool.imap_unordered(_run_and_save, jobs):
+    elif todo:  # (a cluster is not contacted for nothing)
+        with pool:
+            for s, (traces, report) in pool.map_unordered(partial(run_sample, cfg=cfg), todo):
+                traces.save(sample_path(out_dir, s.sample_id))  # the driver writes
                 bar.update(per_sample)
                 reports.append(report)
     bar.close()
     write_summary(out_dir)
     return reports
-
-
-def _run_and_save(job) -> SampleReport:
-    sample, cfg, out_dir = job
-    traces, report = run_sample(sample, cfg)
-    traces.save(sample_path(Path(out_dir), sample.sample_id))
-    return report
 
 
 def write_summary(out_dir: Path) -> dict:
