@@ -84,6 +84,10 @@ class ClothWorld:
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
+        return self._finalize(self._scene_builder(positions))
+
+    def _scene_builder(self, positions: np.ndarray):
+        """A Newton builder of the scene: ground, table, head, robots, cloth at ``positions``."""
         wp, newton = self._wp, self._newton
         cfg, mat = self.cfg, self.cfg.resolved_material
         b = newton.ModelBuilder(gravity=(0.0, 0.0, -cfg.gravity_m_s2))
@@ -138,6 +142,11 @@ class ClothWorld:
         # overlapping (folded flat at the seams), but its material is smooth there: flat rest.
         b.edge_rest_angle[first_edge:] = [0.0] * (len(b.edge_rest_angle) - first_edge)
         self._place(b, positions)
+        return b
+
+    def _finalize(self, b):
+        """Colour and finalise a builder; contact settings; the robots' index maps."""
+        cfg, mat = self.cfg, self.cfg.resolved_material
         b.color(include_bending=True)
         model = b.finalize(device=self.device)
         model.soft_contact_ke = cfg.solver.contact_stiffness_n_m

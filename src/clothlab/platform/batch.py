@@ -1,0 +1,349 @@
+"""Batched worlds: N copies of one scene as N Newton worlds of one model, stepped together.
+
+A :class:`ClothBatch` builds the scene of a :class:`~clothlab.platform.world.ClothWorld` once and
+replicates it (``ModelBuilder.replicate``): world ``i`` owns cloth vertices
+``[i·N, (i+1)·N)``, its own table, head and robots. Newton keeps worlds apart — a particle only
+meets shapes of its own world, and VBD's self-contact BVH is grouped by world — so the copies
+overlap in space without touching. One substep advances every world: on a GPU that is what
+makes hundreds of trials cost little more than one.
+
+Each world is driven through a :class:`WorldView`, which has the reading, anchor and robot
+methods of a ``ClothWorld`` for its world alone (vertex indices, robot prefixes and anchor
+names local to it). Stepping is collective: :meth:`ClothBatch.step_frame` advances all worlds.
+When each world is driven by its own thread (its trial's code unchanged), :class:`Lockstep`
+makes ``view.step_frame()`` wait until every live world has asked for the frame, then steps the
+batch once — so no world is ever advanced behind its driver's back.
+
+Limits: the quasi-static force solve (:mod:`clothlab.platform.equilibrium`) reads a single
+world's model and is not batched; a view has no ``model``/``solver``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import threading
+from collections.abc import Sequence
+
+import numpy as np
+
+from clothlab.errors import ConfigError
+from clothlab.platform.watchdog import check_state
+from clothlab.platform.world import ClothWorld
+
+__all__ = ["ClothBatch", "Lockstep", "WorldView"]
+
+
+class ClothBatch(ClothWorld):
+    """``worlds`` copies of a scene in one Newton model.
+
+    Args:
+        cfg: The scene (every world's).
+        mesh: The cloth mesh.
+        positions: ``(worlds, N, 3)`` initial cloth positions per world [m].
+        anchor_capacity: Most anchored vertices per world.
+    """
+
+    def __init__(self, cfg, mesh, positions, anchor_capacity: int = 64):
+        positions = np.asarray(positions, dtype=np.float64)
+        if positions.ndim != 3 or positions.shape[1:] != (mesh.vertex_count, 3):
+            raise ConfigError(
+                f"batched positions have shape {positions.shape}, expected "
+                f"(worlds, {mesh.vertex_count}, 3)"
+            )
+        self.world_count = int(positions.shape[0])
+        if self.world_count < 1:
+            raise ConfigError("a batch needs at least one world")
+        self._world_positions = positions
+        self.vertices_per_world = mesh.vertex_count
+        cap = min(anchor_capacity, mesh.vertex_count) * self.world_count
+        super().__init__(cfg, mesh, positions[0], anchor_capacity=cap)
+        self._positions_cache: tuple[int, np.ndarray] | None = None
+
+    # --- building -------------------------------------------------------------------------
+    def _build_model(self, positions: np.ndarray):
+        proto = self._scene_builder(self._world_positions[0])
+        b = self._newton.ModelBuilder(gravity=(0.0, 0.0, -self.cfg.gravity_m_s2))
+        b.replicate(proto, self.world_count)
+        n, wp = self.vertices_per_world, self._wp
+        for i in range(1, self.world_count):
+            for k, p in enumerate(self._world_positions[i]):
+                b.particle_q[i * n + k] = wp.vec3(*p)
+        self._body_stride = proto.body_count
+        self._q_stride = len(proto.joint_q)
+        model = self._finalize(b)
+        last = self.world_count - 1  # labels repeat per world: the index maps found are the last
+        self.world_robots = [
+            {p: _shifted(m, (i - last) * self._q_stride, (i - last) * self._body_stride)
+             for p, m in self.robots.items()}
+            for i in range(self.world_count)
+        ]  # fmt: skip
+        self.robots = self.world_robots[0]
+        return model
+
+    # --- whole-batch reading ----------------------------------------------------------------
+    @property
+    def particle_count(self) -> int:
+        """Cloth vertices of all worlds."""
+        return self.vertices_per_world * self.world_count
+
+    def positions(self) -> np.ndarray:
+        """``(worlds·N, 3)`` positions [m], read from the device once per frame (a copy)."""
+        if self._positions_cache is None or self._positions_cache[0] != self.frame:
+            self._positions_cache = (self.frame, super().positions())
+        return self._positions_cache[1].copy()
+
+    def step_frame(self) -> None:
+        """Advance every world by one frame."""
+        if self._robots_moving:
+            self._robots_dirty = True  # a world that got no command this frame stops
+        super().step_frame()
+        self._positions_cache = None
+
+    def view(self, world: int) -> WorldView:
+        """The :class:`WorldView` of world ``world``."""
+        if not 0 <= world < self.world_count:
+            raise ConfigError(f"world {world} out of range [0, {self.world_count})")
+        return WorldView(self, world)
+
+    def views(self) -> list[WorldView]:
+        """A view of every world."""
+        return [WorldView(self, i) for i in range(self.world_count)]
+
+
+def _shifted(m, dq: int, db: int):
+    return dataclasses.replace(
+        m,
+        q_index={k: v + dq for k, v in m.q_index.items()},
+        base_q_start=None if m.base_q_start is None else m.base_q_start + dq,
+        body_index={k: v + db for k, v in m.body_index.items()},
+    )
+
+
+class WorldView:
+    """One world of a :class:`ClothBatch`, with the ``ClothWorld`` interface for it alone.
+
+    Vertex indices are local (``0 … N-1``), anchor names are local to the world, robot prefixes
+    are the team's. ``step_frame`` steps the whole batch, or waits for the others when a
+    :class:`Lockstep` is attached (:meth:`Lockstep.attach`).
+    """
+
+    def __init__(self, batch: ClothBatch, world: int):
+        self.batch = batch
+        self.world = world
+        self.cfg, self.mesh, self.clock = batch.cfg, batch.mesh, batch.clock
+        self.device = batch.device
+        self.team_cfg = batch.team_cfg
+        self.robots = batch.world_robots[world]
+        n = batch.vertices_per_world
+        self._slice = slice(world * n, (world + 1) * n)
+        self._offset = world * n
+        self.lockstep: Lockstep | None = None
+
+    # --- reading ------------------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        """Simulated time [s] (every world's)."""
+        return self.batch.time_s
+
+    @property
+    def frame(self) -> int:
+        """Frames stepped (every world's)."""
+        return self.batch.frame
+
+    @property
+    def particle_count(self) -> int:
+        """Cloth vertices of this world."""
+        return self.batch.vertices_per_world
+
+    @property
+    def masses(self) -> np.ndarray:
+        """``(N,)`` vertex masses [kg]."""
+        return self.batch.masses[self._slice]
+
+    @property
+    def cloth_mass_kg(self) -> float:
+        """Cloth mass [kg]."""
+        return float(self.masses.sum())
+
+    def positions(self) -> np.ndarray:
+        """``(N, 3)`` positions of this world's cloth [m] (a copy)."""
+        return self.batch.positions()[self._slice]
+
+    def velocities(self) -> np.ndarray:
+        """``(N, 3)`` velocities of this world's cloth [m/s] (a copy)."""
+        return self.batch.velocities()[self._slice]
+
+    def kinetic_energy(self, velocities: np.ndarray | None = None) -> float:
+        """Kinetic energy of this world's cloth [J]."""
+        v = self.velocities() if velocities is None else velocities
+        return float(0.5 * np.einsum("i,ij,ij->", self.masses, v, v))
+
+    def check(self) -> str | None:
+        """Ask the watchdog about this world; the reason to stop or ``None``."""
+        return check_state(self.positions(), self.velocities(), self.time_s,
+                           self.cfg.watchdog, self.cfg.table)  # fmt: skip
+
+    # --- anchors ------------------------------------------------------------------------------
+    def _name(self, name: str) -> str:
+        return f"{self.world}:{name}"
+
+    def _global(self, vertices) -> np.ndarray:
+        v = np.asarray(vertices, dtype=np.int64).ravel()
+        if v.size == 0 or v.min() < 0 or v.max() >= self.particle_count:
+            raise ConfigError(f"vertex indices must lie in [0, {self.particle_count})")
+        return v + self._offset
+
+    def anchor(self, name: str, vertices, targets: np.ndarray | None = None) -> None:
+        """Hold this world's ``vertices`` at their positions or at ``targets``."""
+        self.batch.anchor(self._name(name), self._global(vertices), targets)
+
+    def move_anchor(self, name: str, targets: np.ndarray) -> None:
+        """Move anchor ``name`` to ``targets`` ``(k, 3)`` over the next frame."""
+        self.batch.move_anchor(self._name(name), targets)
+
+    def release(self, name: str) -> None:
+        """Let go of anchor ``name``."""
+        self.batch.release(self._name(name))
+
+    # --- robots -------------------------------------------------------------------------------
+    def _member(self, prefix: str):
+        if prefix not in self.robots:
+            raise ConfigError(
+                f"no robot {prefix!r} in the world; robots: {', '.join(self.robots) or 'none'}"
+            )
+        return self.robots[prefix]
+
+    def member(self, prefix: str):
+        """Index maps of robot ``prefix`` in this world."""
+        return self._member(prefix)
+
+    def set_joint_positions(self, prefix: str, positions: dict[str, float]) -> None:
+        """Command joint positions of this world's robot ``prefix`` for the next frame."""
+        from clothlab.platform.robot_bodies import check_joint_names
+
+        member = self._member(prefix)
+        check_joint_names(member, positions)
+        b = self.batch
+        for name, value in positions.items():
+            b._joint_q[member.q_index[name]] = value
+        b._robots_dirty = b._commanded = True
+
+    def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
+        """Command the planar base pose of this world's robot ``prefix`` [m, rad]."""
+        from clothlab.platform.robot_bodies import base_free_coordinates
+
+        member = self._member(prefix)
+        if member.base_q_start is None:
+            raise ConfigError(f"robot {prefix!r} has a fixed base")
+        s, b = member.base_q_start, self.batch
+        b._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
+        b._robots_dirty = b._commanded = True
+
+    def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
+        """World position [m] and rotation of link ``link`` of this world's robot ``prefix``."""
+        from clothlab.platform.world import _quat_xyzw_to_matrix
+
+        member = self._member(prefix)
+        if link not in member.body_index:
+            raise ConfigError(f"{prefix}: no link {link!r}; links: {', '.join(member.body_index)}")
+        b = self.batch
+        b._update_robots()
+        x = b.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
+        return x[:3], _quat_xyzw_to_matrix(x[3:])
+
+    # --- stepping -----------------------------------------------------------------------------
+    def step_frame(self) -> None:
+        """One frame: the whole batch now, or in lockstep with the other worlds' drivers."""
+        if self.lockstep is None:
+            self.batch.step_frame()
+        else:
+            self.lockstep.step(self.world)
+
+    def step_frames(self, n: int) -> None:
+        """``n`` frames."""
+        for _ in range(n):
+            self.step_frame()
+
+
+class Lockstep:
+    """Step a batch only when every live world's driver thread has asked for the next frame.
+
+    Each world is driven by one thread (its trial). ``step(world)`` blocks until all live
+    worlds are waiting, then the last to arrive steps the batch and wakes the rest. A driver
+    that finishes (or fails) calls :meth:`leave` so the others no longer wait for it; its world
+    is then carried along, untouched by any command.
+
+    Args:
+        batch: The batch.
+        worlds: The worlds that have drivers (default: all).
+    """
+
+    def __init__(self, batch: ClothBatch, worlds: Sequence[int] | None = None):
+        self.batch = batch
+        self.live = set(range(batch.world_count) if worlds is None else worlds)
+        self._waiting: set[int] = set()
+        self._generation = 0
+        self._cond = threading.Condition()
+        self.frames_stepped = 0
+
+    def attach(self, views: Sequence[WorldView]) -> None:
+        """Make these views step through this lockstep."""
+        for v in views:
+            v.lockstep = self
+
+    def step(self, world: int) -> None:
+        """Wait for the others, then one frame for all."""
+        with self._cond:
+            if world not in self.live:
+                raise ConfigError(f"world {world} left the lockstep and cannot step")
+            self._waiting.add(world)
+            if self._waiting >= self.live:
+                self._advance()
+                return
+            generation = self._generation
+            while self._generation == generation:
+                self._cond.wait()
+
+    def leave(self, world: int) -> None:
+        """World ``world``'s driver is done; the others stop waiting for it."""
+        with self._cond:
+            self.live.discard(world)
+            self._waiting.discard(world)
+            if self.live and self._waiting and self._waiting >= self.live:
+                self._advance()
+
+    def _advance(self) -> None:
+        try:
+            self.batch.step_frame()
+            self.frames_stepped += 1
+        finally:
+            self._waiting.clear()
+            self._generation += 1
+            self._cond.notify_all()
+
+
+def run_lockstep(batch: ClothBatch, drivers: Sequence) -> list:
+    """Run ``drivers[i](view_i)`` in one thread per world, stepping in lockstep.
+
+    Returns:
+        Each driver's return value, or the exception it raised, by world.
+    """
+    views = batch.views()[: len(drivers)]
+    lock = Lockstep(batch, range(len(drivers)))
+    lock.attach(views)
+    results: list = [None] * len(drivers)
+
+    def work(i: int) -> None:
+        try:
+            results[i] = drivers[i](views[i])
+        except Exception as error:  # reported per world, like a failed trial
+            results[i] = error
+        finally:
+            lock.leave(i)
+
+    threads = [threading.Thread(target=work, args=(i,), daemon=True) for i in range(len(drivers))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return results

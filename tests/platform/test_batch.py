@@ -1,0 +1,111 @@
+"""Batched worlds: each world of a ClothBatch behaves as its own ClothWorld, and lockstep."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from clothlab.cloth.objects import get_object
+from clothlab.cloth.resolution import get_resolution
+from clothlab.cloth.settle import cloth_mesh
+from clothlab.cloth.start import StartCfg, flat_on_table
+from clothlab.errors import ConfigError
+from clothlab.platform.batch import ClothBatch, run_lockstep
+from clothlab.platform.scene import SceneCfg, SolverCfg
+from clothlab.platform.world import ClothWorld
+
+#: Batched and single-world positions may differ by float32 rounding and VBD's colour order
+#: (the batch's graph colouring covers every world) [m].
+SAME_PHYSICS_TOL_M = 2e-4
+
+
+def _scene(team=None):
+    return SceneCfg(cloth=get_object("towel-small"), resolution=get_resolution("coarse"),
+                    solver=SolverCfg(self_contact=True), team=team)  # fmt: skip
+
+
+def _starts(mesh, scene):
+    return [flat_on_table(mesh, scene.table, np.random.default_rng(s), StartCfg()) for s in (0, 1)]
+
+
+def _rest(w):
+    w.step_frames(6)
+    return w.positions()
+
+
+def _lift_corner(w):
+    corner = [w.mesh.vertex("-u-v")]
+    w.anchor("corner", corner)
+    target = w.positions()[corner]
+    for _ in range(10):
+        target = target + np.array([0.0, 0.0, 0.01])
+        w.move_anchor("corner", target)
+        w.step_frame()
+    return w.positions()
+
+
+def _fail(w):
+    w.step_frames(2)
+    raise ConfigError("this driver fails")
+
+
+def test_each_world_matches_its_own_world_in_lockstep():
+    # the two cloths overlap in space: only world isolation keeps them from colliding
+    scene = _scene()
+    mesh = cloth_mesh(scene)
+    starts = _starts(mesh, scene)
+    drivers = [_rest, _lift_corner]
+    singles = [d(ClothWorld(scene, mesh, p)) for d, p in zip(drivers, starts, strict=True)]
+    batch = ClothBatch(scene, mesh, np.stack(starts))
+    results = run_lockstep(batch, drivers)
+    assert batch.frame == 10  # the longer driver's frames; the first world left after 6
+    for single, batched in zip(singles, results, strict=True):
+        assert np.abs(single - batched).max() < SAME_PHYSICS_TOL_M
+    lifted = results[1][mesh.vertex("-u-v"), 2] - starts[1][mesh.vertex("-u-v"), 2]
+    assert lifted == pytest.approx(0.10, abs=1e-5)
+
+
+def test_a_failing_driver_does_not_stall_the_others():
+    scene = _scene()
+    mesh = cloth_mesh(scene)
+    batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
+    results = run_lockstep(batch, [_fail, _rest])
+    assert isinstance(results[0], ConfigError)
+    assert isinstance(results[1], np.ndarray) and batch.frame == 6
+
+
+def test_view_indices_are_local_and_checked():
+    scene = _scene()
+    mesh = cloth_mesh(scene)
+    starts = _starts(mesh, scene)
+    batch = ClothBatch(scene, mesh, np.stack(starts))
+    v = batch.view(1)
+    assert np.allclose(v.positions(), starts[1], atol=1e-6)
+    assert v.particle_count == mesh.vertex_count
+    with pytest.raises(ConfigError, match="must lie in"):
+        v.anchor("a", [mesh.vertex_count])
+    with pytest.raises(ConfigError, match="out of range"):
+        batch.view(2)
+    with pytest.raises(ConfigError, match="expected"):
+        ClothBatch(scene, mesh, starts[0])
+
+
+def test_robot_commands_reach_only_their_world():
+    scene = _scene(team="panda-pair-wide")
+    mesh = cloth_mesh(scene)
+    start = _starts(mesh, scene)[0]
+    single = ClothWorld(scene, mesh, start)
+    prefix = sorted(single.robots)[0]
+    link = "panda_link7"
+    rest = single.body_pose(prefix, link)[0]
+    single.set_joint_positions(prefix, {"panda_joint1": 0.5})
+    single.step_frame()
+    moved = single.body_pose(prefix, link)[0]
+    assert np.linalg.norm(moved - rest) > 0.02
+    batch = ClothBatch(scene, mesh, np.stack([start] * 3))
+    views = batch.views()
+    views[1].set_joint_positions(prefix, {"panda_joint1": 0.5})
+    batch.step_frame()
+    poses = [v.body_pose(prefix, link)[0] for v in views]
+    assert np.allclose(poses[1], moved, atol=1e-5)
+    assert np.allclose(poses[0], rest, atol=1e-5) and np.allclose(poses[2], rest, atol=1e-5)
