@@ -7,6 +7,8 @@ own):
 - ``towel-panda``      the same with the towel-folding Panda pair in the model;
 - ``tablecloth-tiago`` the tablecloth with the spreading TIAGo pair;
 - ``tshirt-head``      the T-shirt with the Task 3 head (small), no robots;
+- ``towel-batch``      N big towels as N worlds of one model (``ClothBatch``) at the first
+  preset, for several N (``--worlds``);
 - ``textile-strip``    one pull and one twist of a Paper D sample held by two Pandas (quasi-static
   float64 solves on the CPU, so it reports wall time per action, not substeps);
 - ``trial``            one whole coarse towel pg2 protocol trial, through the CLI (``--trial``);
@@ -48,7 +50,7 @@ CLOTH_SCENARIOS = {
     "tablecloth-tiago": ("tablecloth", "tiago-pair-spread"),
     "tshirt-head": ("hm-s", None),
 }
-SCENARIOS = (*CLOTH_SCENARIOS, "textile-strip", "trial", "cli")
+SCENARIOS = (*CLOTH_SCENARIOS, "towel-batch", "textile-strip", "trial", "cli")
 #: Needs the robot packages and meshes (not carried to a bare GPU machine).
 NEEDS_ROBOTS = {"towel-panda", "tablecloth-tiago", "textile-strip", "trial"}
 
@@ -103,6 +105,39 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
     world.step_frames(2)  # compile, capture
     world.positions()
     setup = time.perf_counter() - t0
+    return {
+        "scenario": name, "preset": preset, "device": device, "particles": world.particle_count,
+        "bodies": int(world.model.body_count), "physics_rate_hz": world.clock.physics_rate_hz,
+        "iterations": scene.resolution.iterations, "self_contact": scene.solver.self_contact,
+        "setup_s": setup, **_timed_frames(world, seconds),
+        **_memory(device),
+    }  # fmt: skip
+
+
+def batch_scenario(preset: str, device: str, worlds: int, seconds: float) -> dict:
+    """Frames of ``worlds`` big towels as worlds of one model (:class:`ClothBatch`), held still."""
+    import numpy as np
+
+    from clothlab.cloth.settle import cloth_mesh
+    from clothlab.cloth.start import StartCfg, flat_on_table
+    from clothlab.platform.batch import ClothBatch
+
+    scene = _scene("towel", preset, device)
+    mesh = cloth_mesh(scene)
+    starts = [flat_on_table(mesh, scene.table, np.random.default_rng(i), StartCfg())
+              for i in range(worlds)]  # fmt: skip
+    t0 = time.perf_counter()
+    batch = ClothBatch(scene, mesh, np.stack(starts))
+    batch.step_frames(2)
+    batch.positions()
+    setup = time.perf_counter() - t0
+    row = _timed_frames(batch, seconds)
+    return {"scenario": "towel-batch", "preset": preset, "device": device, "worlds": worlds,
+            "particles": batch.particle_count, "setup_s": setup, **row,
+            **_memory(device)}  # fmt: skip
+
+
+def _timed_frames(world, seconds: float) -> dict:
     frames, t0 = 0, time.perf_counter()
     while True:
         world.step_frames(1)
@@ -113,16 +148,9 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
                 break
     wall = time.perf_counter() - t0
     substeps = frames * world.clock.substeps_per_frame
-    return {
-        "scenario": name, "preset": preset, "device": device, "particles": world.particle_count,
-        "bodies": int(world.model.body_count), "physics_rate_hz": world.clock.physics_rate_hz,
-        "iterations": scene.resolution.iterations, "self_contact": scene.solver.self_contact,
-        "frames": frames, "wall_s": wall, "setup_s": setup,
-        "substeps_per_s": substeps / wall,
-        "particle_substeps_per_s": substeps * world.particle_count / wall,
-        "real_time_factor": frames * world.clock.frame_dt_s / wall,
-        **_memory(device),
-    }  # fmt: skip
+    return {"frames": frames, "wall_s": wall, "substeps_per_s": substeps / wall,
+            "particle_substeps_per_s": substeps * world.particle_count / wall,
+            "real_time_factor": frames * world.clock.frame_dt_s / wall}  # fmt: skip
 
 
 def textile_scenario(preset: str, device: str, textile_class: str) -> dict:
@@ -225,6 +253,12 @@ def bare_configs(device: str, quick: bool) -> list[tuple]:
     return rows
 
 
+def _batch_sizes(args) -> list[int]:
+    if args.worlds:
+        return [int(n) for n in args.worlds.split(",")]
+    return [1, 16, 64, 256] if args.device.startswith("cuda") else [1, 4]
+
+
 def run(args, out: Path) -> dict:
     """Every requested scenario; returns the results document, rewritten at ``out`` per row."""
     from clothlab.platform.provenance import provenance
@@ -242,6 +276,9 @@ def run(args, out: Path) -> dict:
     for name in scen:
         if name in CLOTH_SCENARIOS:
             jobs += [(name, cloth_scenario, (name, p, args.device, args.seconds)) for p in presets]
+        elif name == "towel-batch":
+            jobs += [(name, batch_scenario, (presets[0], args.device, n, args.seconds))
+                     for n in _batch_sizes(args)]  # fmt: skip
         elif name == "textile-strip":
             jobs += [(name, textile_scenario, (p, args.device, args.textile_class))
                      for p in presets]  # fmt: skip
@@ -307,6 +344,7 @@ def main() -> None:
     ap.add_argument("--presets", default="coarse,default", help="comma-separated presets")
     ap.add_argument("--scenarios", help=f"comma-separated subset of {', '.join(SCENARIOS)}")
     ap.add_argument("--seconds", type=float, default=5.0, help="wall time per cloth row (5)")
+    ap.add_argument("--worlds", help="towel-batch world counts (cpu 1,4; cuda 1,16,64,256)")
     ap.add_argument("--textile-class", default="cotton-knitted", help="Paper D class timed")
     ap.add_argument("--trial", action="store_true", help="also time a whole coarse towel trial")
     ap.add_argument("--no-robots", action="store_true", help="skip what needs the robot packages")
