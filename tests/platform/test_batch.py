@@ -109,3 +109,41 @@ def test_robot_commands_reach_only_their_world():
     poses = [v.body_pose(prefix, link)[0] for v in views]
     assert np.allclose(poses[1], moved, atol=1e-5)
     assert np.allclose(poses[0], rest, atol=1e-5) and np.allclose(poses[2], rest, atol=1e-5)
+
+
+def _stretch(w, stretch_m=0.01):
+    u = w.mesh.rest_uv[:, 0]
+    ends = {"passive": np.flatnonzero(u <= u.min() + 1e-9),
+            "active": np.flatnonzero(u >= u.max() - 1e-9)}  # fmt: skip
+    for name, v in ends.items():
+        w.anchor(name, v)
+    start = w.anchors.targets("active")
+    for k in range(1, 41):
+        w.move_anchor("active", start + np.array([stretch_m * k / 40, 0.0, 0.0]))
+        w.step_frame()
+    w.step_frames(40)
+    from clothlab.platform.equilibrium import EquilibriumSolver
+
+    return EquilibriumSolver(w).solve(ends, support=False)
+
+
+def _hang(w):
+    w.step_frames(80)
+    return None
+
+
+def test_force_solve_on_a_view_reads_what_a_single_world_reads():
+    from clothlab.cloth.objects import custom_object
+
+    scene = SceneCfg(cloth=custom_object(0.40, 0.17))
+    mesh = cloth_mesh(scene)
+    air = np.c_[mesh.rest_uv, np.full(mesh.vertex_count, 1.4)]  # clear of the table
+    single = _stretch(ClothWorld(scene, mesh, air))
+    batch = ClothBatch(scene, mesh, np.stack([air, air]))
+    _, batched = run_lockstep(batch, [_hang, _stretch])
+    assert single.converged and batched.converged
+    for group in ("active", "passive"):
+        assert np.allclose(batched.forces_N[group], single.forces_N[group], rtol=0.01, atol=0.01)
+    assert batched.forces_N["active"][0] > 0.1  # it is under tension
+    assert sorted(batch.view(1).anchors.groups) == ["active", "passive"]
+    assert not batch.view(0).anchors.groups

@@ -14,8 +14,11 @@ When each world is driven by its own thread (its trial's code unchanged), :class
 makes ``view.step_frame()`` wait until every live world has asked for the frame, then steps the
 batch once — so no world is ever advanced behind its driver's back.
 
-Limits: the quasi-static force solve (:mod:`clothlab.platform.equilibrium`) reads a single
-world's model and is not batched; a view has no ``model``/``solver``.
+The quasi-static force solve (:mod:`clothlab.platform.equilibrium`) reads the cloth's rest data
+from a single-world model: a view's ``model`` and ``solver`` are those of the batch's *force
+twin*, one plain ``ClothWorld`` of the cloth alone (no robots, no head), built on first use and
+shared by every view — the rest shape is the same in every world, and the solve is given the
+world's positions.
 """
 
 from __future__ import annotations
@@ -58,6 +61,8 @@ class ClothBatch(ClothWorld):
         cap = min(anchor_capacity, mesh.vertex_count) * self.world_count
         super().__init__(cfg, mesh, positions[0], anchor_capacity=cap)
         self._positions_cache: tuple[int, np.ndarray] | None = None
+        self._twin: ClothWorld | None = None
+        self._twin_lock = threading.Lock()
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
@@ -99,6 +104,15 @@ class ClothBatch(ClothWorld):
         super().step_frame()
         self._positions_cache = None
 
+    @property
+    def force_twin(self) -> ClothWorld:
+        """A single-world ``ClothWorld`` of the cloth alone: the rest data the force solve reads."""
+        with self._twin_lock:
+            if self._twin is None:
+                cfg = dataclasses.replace(self.cfg, team=None, head=None)
+                self._twin = ClothWorld(cfg, self.mesh, self._world_positions[0], anchor_capacity=1)
+            return self._twin
+
     def view(self, world: int) -> WorldView:
         """The :class:`WorldView` of world ``world``."""
         if not 0 <= world < self.world_count:
@@ -138,6 +152,17 @@ class WorldView:
         self._slice = slice(world * n, (world + 1) * n)
         self._offset = world * n
         self.lockstep: Lockstep | None = None
+        self.anchors = _ViewAnchors(self)
+
+    @property
+    def model(self):
+        """The force twin's model (rest data of one world's cloth; see the module docstring)."""
+        return self.batch.force_twin.model
+
+    @property
+    def solver(self):
+        """The force twin's solver (its particle adjacency)."""
+        return self.batch.force_twin.solver
 
     # --- reading ------------------------------------------------------------------------------
     @property
@@ -263,6 +288,29 @@ class WorldView:
         """``n`` frames."""
         for _ in range(n):
             self.step_frame()
+
+
+class _ViewAnchors:
+    """The anchors of one world, by local name and local vertex index (read-only)."""
+
+    def __init__(self, view: WorldView):
+        self._view = view
+        self._prefix = f"{view.world}:"
+
+    @property
+    def groups(self) -> dict[str, np.ndarray]:
+        """Local anchor name → slot indices."""
+        n = len(self._prefix)
+        return {k[n:]: v for k, v in self._view.batch.anchors.groups.items()
+                if k.startswith(self._prefix)}  # fmt: skip
+
+    def vertices(self, name: str) -> np.ndarray:
+        """Local vertices held by anchor ``name``."""
+        return self._view.batch.anchors.vertices(self._prefix + name) - self._view._offset
+
+    def targets(self, name: str) -> np.ndarray:
+        """End-of-frame targets of anchor ``name``."""
+        return self._view.batch.anchors.targets(self._prefix + name)
 
 
 class Lockstep:
