@@ -53,6 +53,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     add_executor_args(run, "trial")
+    run.add_argument(
+        "--batch", type=int, default=1, metavar="N",
+        help="run N trials at once as N worlds of one model, in lockstep (docs/performance.md); "
+        "with the local executor and one worker (default 1: one trial at a time)",
+    )  # fmt: skip
+    run.add_argument(
+        "--device",
+        help="Warp device of batched worlds: cpu (default) or cuda[:N]; only with --batch",
+    )
     run.set_defaults(run=run_run)
     rep = group.add_parser(
         "report",
@@ -124,7 +133,13 @@ def run_run(args: argparse.Namespace) -> int:
 
     try:
         sheet = run_subtask(
-            cfg, Path(args.out), overwrite=args.overwrite, progress=progress, **where
+            cfg,
+            Path(args.out),
+            overwrite=args.overwrite,
+            progress=progress,
+            **where,
+            batch=args.batch,
+            device=args.device,
         )
     finally:
         if bar is not None:

@@ -63,6 +63,9 @@ class ClothBatch(ClothWorld):
         self._positions_cache: tuple[int, np.ndarray] | None = None
         self._twin: ClothWorld | None = None
         self._twin_lock = threading.Lock()
+        self.lock = threading.RLock()
+        """Held by every change of shared state (anchor slots, joint targets, the step): the
+        worlds' driver threads call into one batch."""
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
@@ -93,16 +96,18 @@ class ClothBatch(ClothWorld):
 
     def positions(self) -> np.ndarray:
         """``(worlds·N, 3)`` positions [m], read from the device once per frame (a copy)."""
-        if self._positions_cache is None or self._positions_cache[0] != self.frame:
-            self._positions_cache = (self.frame, super().positions())
-        return self._positions_cache[1].copy()
+        with self.lock:
+            if self._positions_cache is None or self._positions_cache[0] != self.frame:
+                self._positions_cache = (self.frame, super().positions())
+            return self._positions_cache[1].copy()
 
     def step_frame(self) -> None:
         """Advance every world by one frame."""
-        if self._robots_moving:
-            self._robots_dirty = True  # a world that got no command this frame stops
-        super().step_frame()
-        self._positions_cache = None
+        with self.lock:
+            if self._robots_moving:
+                self._robots_dirty = True  # a world that got no command this frame stops
+            super().step_frame()
+            self._positions_cache = None
 
     @property
     def force_twin(self) -> ClothWorld:
@@ -220,15 +225,18 @@ class WorldView:
 
     def anchor(self, name: str, vertices, targets: np.ndarray | None = None) -> None:
         """Hold this world's ``vertices`` at their positions or at ``targets``."""
-        self.batch.anchor(self._name(name), self._global(vertices), targets)
+        with self.batch.lock:
+            self.batch.anchor(self._name(name), self._global(vertices), targets)
 
     def move_anchor(self, name: str, targets: np.ndarray) -> None:
         """Move anchor ``name`` to ``targets`` ``(k, 3)`` over the next frame."""
-        self.batch.move_anchor(self._name(name), targets)
+        with self.batch.lock:
+            self.batch.move_anchor(self._name(name), targets)
 
     def release(self, name: str) -> None:
         """Let go of anchor ``name``."""
-        self.batch.release(self._name(name))
+        with self.batch.lock:
+            self.batch.release(self._name(name))
 
     # --- robots -------------------------------------------------------------------------------
     def _member(self, prefix: str):
@@ -249,9 +257,10 @@ class WorldView:
         member = self._member(prefix)
         check_joint_names(member, positions)
         b = self.batch
-        for name, value in positions.items():
-            b._joint_q[member.q_index[name]] = value
-        b._robots_dirty = b._commanded = True
+        with b.lock:
+            for name, value in positions.items():
+                b._joint_q[member.q_index[name]] = value
+            b._robots_dirty = b._commanded = True
 
     def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
         """Command the planar base pose of this world's robot ``prefix`` [m, rad]."""
@@ -261,8 +270,9 @@ class WorldView:
         if member.base_q_start is None:
             raise ConfigError(f"robot {prefix!r} has a fixed base")
         s, b = member.base_q_start, self.batch
-        b._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
-        b._robots_dirty = b._commanded = True
+        with b.lock:
+            b._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
+            b._robots_dirty = b._commanded = True
 
     def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
         """World position [m] and rotation of link ``link`` of this world's robot ``prefix``."""
@@ -272,8 +282,9 @@ class WorldView:
         if link not in member.body_index:
             raise ConfigError(f"{prefix}: no link {link!r}; links: {', '.join(member.body_index)}")
         b = self.batch
-        b._update_robots()
-        x = b.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
+        with b.lock:
+            b._update_robots()
+            x = b.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
         return x[:3], _quat_xyzw_to_matrix(x[3:])
 
     # --- stepping -----------------------------------------------------------------------------

@@ -150,25 +150,58 @@ def trial_scene(cfg: RunCfg, team: str):
     )
 
 
+@dataclass(frozen=True)
+class PreparedTrial:
+    """A trial up to its world: what :func:`prepare_trial` computes before any world exists."""
+
+    trial: int
+    seed: int
+    scene: Any
+    mesh: Any
+    positions: np.ndarray
+    corners: tuple
+    wall_start: float
+    """``time.perf_counter()`` when preparation began (the trial's wall clock)."""
+
+
+def prepare_trial(cfg: RunCfg, trial: int) -> PreparedTrial:
+    """The trial's scene and the cloth's start (settled in a world of its own, if it settles)."""
+    from clothlab.protocols.setup import trial_start
+    from clothlab.protocols.strategies import get_strategy
+
+    wall0, seed = time.perf_counter(), cfg.trial_seed(trial)
+    strategy = get_strategy(cfg.strategy)()
+    scene = trial_scene(cfg, strategy.team)
+    mesh, pos, corners = trial_start(scene, cfg.start, seed, strategy.trial_setup(cfg.start))
+    return PreparedTrial(trial, seed, scene, mesh, pos, tuple(corners), wall0)
+
+
 def run_trial(cfg: RunCfg, trial: int, out: Path) -> dict[str, Any]:
     """Run, record, judge and illustrate one trial; returns its result as a dict."""
+    from clothlab.platform.world import ClothWorld
+
+    prep = prepare_trial(cfg, trial)
+    return run_prepared(cfg, prep, ClothWorld(prep.scene, prep.mesh, prep.positions), out)
+
+
+def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str, Any]:
+    """The rest of a trial on ``world`` (its own ``ClothWorld``, or a batch's view)."""
     from clothlab.cloth.catalog import size_m
     from clothlab.platform.recording import read_recording, write_recording
     from clothlab.protocols.judge import judge_trial
     from clothlab.protocols.media import VideoRecorder
-    from clothlab.protocols.setup import build_trial
+    from clothlab.protocols.setup import trial_episode
     from clothlab.protocols.strategies import get_strategy
     from clothlab.protocols.strategy import Knowledge, TrialRun
     from clothlab.protocols.tasks import get_protocol
 
-    wall0, seed = time.perf_counter(), cfg.trial_seed(trial)
+    trial, seed, scene, wall0 = prep.trial, prep.seed, prep.scene, prep.wall_start
     spec = get_protocol(cfg.task)
     strategy = get_strategy(cfg.strategy)()
-    scene = trial_scene(cfg, strategy.team)
     obj = scene.cloth
-    ep, grasped = build_trial(
-        scene, cfg.start, seed, np.random.default_rng(seed), cfg=strategy.trial_setup(cfg.start)
-    )
+    setup = strategy.trial_setup(cfg.start)
+    rng = np.random.default_rng(seed)
+    ep, grasped = trial_episode(world, prep.positions, prep.corners, cfg.start, rng, setup)
     w = ep.world
     t_start = w.time_s
     video = VideoRecorder(cfg.video_every_s)
@@ -293,7 +326,8 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
                 progress: Callable[[int, int], None] | None = None, executor: str = "local",
-                address: str | None = None) -> dict[str, Any]:  # fmt: skip
+                address: str | None = None, batch: int = 1,
+                device: str | None = None) -> dict[str, Any]:  # fmt: skip
     """Run (or resume) every trial of a sub-task, then write its score sheets.
 
     Args:
@@ -305,6 +339,9 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
             task per trial; ``cfg.workers`` CPUs of a local instance unless ``address``).
             How trials are run is not part of the run: a run resumes under any executor.
         address: The Ray cluster (``auto`` or ``HOST:PORT``), only with ``ray``.
+        batch: Trials run at once as worlds of one model, in lockstep
+            (:mod:`clothlab.protocols.batched`); with the local executor and one worker.
+        device: Warp device of batched worlds (default: the scene's, ``cpu``).
 
     Returns:
         The canonical score sheet.
@@ -316,6 +353,12 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
 
     out = Path(out)
     pool = get_executor(executor, cfg.workers, address)  # refuse bad settings before writing
+    require_positive("batch", batch)
+    if batch > 1 and (executor != "local" or cfg.workers > 1):
+        raise ConfigError("batched trials (batch > 1) run in this process: use the local "
+                          "executor with one worker")  # fmt: skip
+    if device is not None and batch == 1:
+        raise ConfigError("a device is for batched trials (batch > 1)")
     if overwrite and (out / "trials").exists():
         shutil.rmtree(out / "trials")
     _check_run_file(out, cfg, overwrite)
@@ -323,7 +366,17 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
     done = cfg.trials - len(todo)
     if progress:
         progress(done, cfg.trials)
-    if executor == "local" and (cfg.workers == 1 or len(todo) <= 1):
+    if batch > 1 and todo:
+        from clothlab.protocols.batched import run_batched
+
+        def finished(_: int) -> None:
+            nonlocal done
+            done += 1
+            if progress:
+                progress(done, cfg.trials)
+
+        run_batched(cfg, out, todo, batch, device, on_done=finished)
+    elif executor == "local" and (cfg.workers == 1 or len(todo) <= 1):
         for k in todo:  # in this process, writing straight into the run folder
             run_trial(cfg, k, out)
             done += 1

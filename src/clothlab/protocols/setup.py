@@ -138,12 +138,19 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
     Returns:
         ``(episode, grasped)``: the episode, and member → corner name it holds (pre-grasped).
     """
-    from clothlab.cloth.settle import cloth_mesh
     from clothlab.platform.world import ClothWorld
-    from clothlab.robots.episode import Episode
-    from clothlab.robots.ik import IKSolver
-    from clothlab.robots.mjcf import build_team_model
-    from clothlab.robots.motion import TeamMotion, grasp_pose, leaning_down_pose
+
+    mesh, pos, corners = trial_start(scene, start, seed, cfg)
+    return trial_episode(ClothWorld(scene, mesh, pos), pos, corners, start, rng, cfg)
+
+
+def trial_start(scene, start: str, seed: int, cfg=None):
+    """The cloth of a trial before any robot holds it: ``(mesh, positions, corners to hold)``.
+
+    The part of :func:`build_trial` that needs no world of the trial's own (a settle runs in a
+    world of its own), so batched trials can prepare every start before building their batch.
+    """
+    from clothlab.cloth.settle import cloth_mesh
 
     cfg = cfg or TrialSetupCfg()
     mesh = cloth_mesh(scene)
@@ -155,8 +162,24 @@ def build_trial(scene, start: str, seed: int, rng: np.random.Generator, cfg=None
         pos = _hanging_from(mesh, corners, scene.table, cfg, thickness, np.random.default_rng(seed))
     else:
         pos = _settled_cloth(scene, start, seed)
-    world = ClothWorld(scene, mesh, pos)
-    model = build_team_model(team_cfg(scene))
+    return mesh, pos, corners
+
+
+def trial_episode(world, pos: np.ndarray, corners, start: str, rng: np.random.Generator,
+                  cfg=None):  # fmt: skip
+    """The episode on ``world`` (a ``ClothWorld`` or a batch's view) holding ``corners``.
+
+    Returns:
+        ``(episode, grasped)`` as :func:`build_trial`.
+    """
+    from clothlab.robots.episode import Episode
+    from clothlab.robots.ik import IKSolver
+    from clothlab.robots.mjcf import build_team_model
+    from clothlab.robots.motion import TeamMotion, grasp_pose, leaning_down_pose
+
+    cfg = cfg or TrialSetupCfg()
+    mesh = world.mesh
+    model = build_team_model(team_cfg(world.cfg))
     motion = TeamMotion(model, IKSolver(model))
     if hasattr(mesh, "points"):  # the setup names the garment's points, left member first
         left_first = sorted(world.robots, key=lambda k: world.robots[k].base_xyz_m[0])
