@@ -8,7 +8,7 @@ own):
 - ``tablecloth-tiago`` the tablecloth with the spreading TIAGo pair;
 - ``tshirt-head``      the T-shirt with the Task 3 head (small), no robots;
 - ``towel-batch``      N big towels as N worlds of one model (``ClothBatch``) at the first
-  preset, for several N (``--worlds``);
+  preset, for several N (``--worlds``); ``towel-panda-batch`` the same with the Panda pair;
 - ``textile-strip``    one pull and one twist of a Paper D sample held by two Pandas (quasi-static
   float64 solves on the CPU, so it reports wall time per action, not substeps);
 - ``trial``            one whole coarse towel pg2 protocol trial, through the CLI (``--trial``);
@@ -50,9 +50,10 @@ CLOTH_SCENARIOS = {
     "tablecloth-tiago": ("tablecloth", "tiago-pair-spread"),
     "tshirt-head": ("hm-s", None),
 }
-SCENARIOS = (*CLOTH_SCENARIOS, "towel-batch", "textile-strip", "trial", "cli")
+BATCH_SCENARIOS = ("towel-batch", "towel-panda-batch")
+SCENARIOS = (*CLOTH_SCENARIOS, *BATCH_SCENARIOS, "textile-strip", "trial", "cli")
 #: Needs the robot packages and meshes (not carried to a bare GPU machine).
-NEEDS_ROBOTS = {"towel-panda", "tablecloth-tiago", "textile-strip", "trial"}
+NEEDS_ROBOTS = {"towel-panda", "tablecloth-tiago", "towel-panda-batch", "textile-strip", "trial"}
 
 
 def _memory(device: str) -> dict:
@@ -114,15 +115,16 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
     }  # fmt: skip
 
 
-def batch_scenario(preset: str, device: str, worlds: int, seconds: float) -> dict:
-    """Frames of ``worlds`` big towels as worlds of one model (:class:`ClothBatch`), held still."""
+def batch_scenario(name: str, preset: str, device: str, worlds: int, seconds: float) -> dict:
+    """Frames of ``worlds`` big towels (with the Panda pair for ``towel-panda-batch``) as worlds
+    of one model (:class:`ClothBatch`), held still."""
     import numpy as np
 
     from clothlab.cloth.settle import cloth_mesh
     from clothlab.cloth.start import StartCfg, flat_on_table
     from clothlab.platform.batch import ClothBatch
 
-    scene = _scene("towel", preset, device)
+    scene = _scene("towel-panda" if name == "towel-panda-batch" else "towel", preset, device)
     mesh = cloth_mesh(scene)
     starts = [flat_on_table(mesh, scene.table, np.random.default_rng(i), StartCfg())
               for i in range(worlds)]  # fmt: skip
@@ -132,7 +134,7 @@ def batch_scenario(preset: str, device: str, worlds: int, seconds: float) -> dic
     batch.positions()
     setup = time.perf_counter() - t0
     row = _timed_frames(batch, seconds)
-    return {"scenario": "towel-batch", "preset": preset, "device": device, "worlds": worlds,
+    return {"scenario": name, "preset": preset, "device": device, "worlds": worlds,
             "particles": batch.particle_count, "setup_s": setup, **row,
             **_memory(device)}  # fmt: skip
 
@@ -276,8 +278,8 @@ def run(args, out: Path) -> dict:
     for name in scen:
         if name in CLOTH_SCENARIOS:
             jobs += [(name, cloth_scenario, (name, p, args.device, args.seconds)) for p in presets]
-        elif name == "towel-batch":
-            jobs += [(name, batch_scenario, (presets[0], args.device, n, args.seconds))
+        elif name in BATCH_SCENARIOS:
+            jobs += [(name, batch_scenario, (name, presets[0], args.device, n, args.seconds))
                      for n in _batch_sizes(args)]  # fmt: skip
         elif name == "textile-strip":
             jobs += [(name, textile_scenario, (p, args.device, args.textile_class))
