@@ -12,6 +12,7 @@ own):
 - ``textile-strip``    one pull and one twist of a Paper D sample held by two Pandas (quasi-static
   float64 solves on the CPU, so it reports wall time per action, not substeps);
 - ``trial``            one whole coarse towel pg2 protocol trial, through the CLI (``--trial``);
+- ``trial-batch``      N idle towel pg2 trials sequentially and as one batch (``--trial``);
 - ``cli``              ``clothlab --help`` start-up time.
 
 Each cloth scenario lays its cloth flat (start ``ft``), steps frames with everything held still
@@ -51,9 +52,10 @@ CLOTH_SCENARIOS = {
     "tshirt-head": ("hm-s", None),
 }
 BATCH_SCENARIOS = ("towel-batch", "towel-panda-batch")
-SCENARIOS = (*CLOTH_SCENARIOS, *BATCH_SCENARIOS, "textile-strip", "trial", "cli")
+SCENARIOS = (*CLOTH_SCENARIOS, *BATCH_SCENARIOS, "textile-strip", "trial", "trial-batch", "cli")
 #: Needs the robot packages and meshes (not carried to a bare GPU machine).
-NEEDS_ROBOTS = {"towel-panda", "tablecloth-tiago", "towel-panda-batch", "textile-strip", "trial"}
+NEEDS_ROBOTS = {"towel-panda", "tablecloth-tiago", "towel-panda-batch", "textile-strip", "trial",
+                "trial-batch"}  # fmt: skip
 
 
 def _memory(device: str) -> dict:
@@ -200,6 +202,29 @@ def trial_scenario() -> dict:
     return row
 
 
+def trial_batch_scenario(trials: int, device: str) -> dict:
+    """``trials`` idle towel pg2 trials one after another, then as one batch (``--batch``).
+
+    The idle strategy holds the pre-grasped towel: setup, grasps, converged force solves,
+    recording, scoring and pictures, without manipulation — the runner's own cost per trial.
+    """
+    from clothlab.protocols.runner import RunCfg, run_subtask
+
+    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=trials, preset="coarse")
+    row = {"scenario": "trial-batch", "preset": "coarse", "device": device, "worlds": trials}
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        run_subtask(cfg, Path(tmp) / "seq")
+        row["sequential_wall_s"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        run_subtask(cfg, Path(tmp) / "batch", batch=trials,
+                    device=None if device == "cpu" else device)  # fmt: skip
+        row["batched_wall_s"] = time.perf_counter() - t0
+    row["wall_s"] = row["batched_wall_s"]
+    row["speed_up"] = row["sequential_wall_s"] / row["batched_wall_s"]
+    return row | _memory(device)
+
+
 def cli_scenario(repeats: int = 3) -> dict:
     """``clothlab --help`` start-up time (best and median of ``repeats``)."""
     walls = []
@@ -269,8 +294,8 @@ def run(args, out: Path) -> dict:
     doc = {"benchmark": "harness", "device": args.device, "machine": _machine(args.device),
            "provenance": provenance(), "complete": False, "rows": rows}  # fmt: skip
     scen = args.scenarios.split(",") if args.scenarios else list(SCENARIOS)
-    if not args.trial and "trial" in scen and not args.scenarios:
-        scen.remove("trial")
+    if not args.trial and not args.scenarios:  # the whole-trial rows take minutes on a CPU
+        scen = [s for s in scen if s not in ("trial", "trial-batch")]
     if args.no_robots:
         scen = [s for s in scen if s not in NEEDS_ROBOTS]
     jobs = [("bare-vbd", _bare, (cfg,)) for cfg in bare_configs(args.device, args.quick)]
@@ -284,6 +309,8 @@ def run(args, out: Path) -> dict:
         elif name == "textile-strip":
             jobs += [(name, textile_scenario, (p, args.device, args.textile_class))
                      for p in presets]  # fmt: skip
+        elif name == "trial-batch":
+            jobs.append((name, trial_batch_scenario, (args.trial_batch, args.device)))
         elif name in ("trial", "cli"):
             jobs.append((name, trial_scenario if name == "trial" else cli_scenario, ()))
         else:
@@ -319,7 +346,7 @@ def _fmt(value, spec: str) -> str:
 
 def table(doc: dict) -> str:
     """The rows as a fixed-width table."""
-    head = (f"{'scenario':<17}{'preset':<8}{'particles':>10}{'p-substeps/s':>14}"
+    head = (f"{'scenario':<20}{'preset':<8}{'particles':>10}{'p-substeps/s':>14}"
             f"{'÷ bare':>8}{'RTF':>8}{'wall s':>9}{'peak MB':>9}")  # fmt: skip
     lines = [f"harness on {doc['device']} ({doc['machine'].get('card', doc['machine']['cpu'])})",
              head, "-" * len(head)]  # fmt: skip
@@ -333,7 +360,7 @@ def table(doc: dict) -> str:
             _fmt(r.get("peak_rss_mb"), ".0f"),
         )
         lines.append(
-            f"{name:<17}{r.get('preset', ''):<8}{r.get('particles', ''):>10}{cells[0]:>14}"
+            f"{name:<20}{r.get('preset', ''):<8}{r.get('particles', ''):>10}{cells[0]:>14}"
             f"{cells[1]:>8}{cells[2]:>8}{cells[3]:>9}{cells[4]:>9}"
         )
     return "\n".join(lines)
@@ -348,7 +375,8 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0, help="wall time per cloth row (5)")
     ap.add_argument("--worlds", help="towel-batch world counts (cpu 1,4; cuda 1,16,64,256)")
     ap.add_argument("--textile-class", default="cotton-knitted", help="Paper D class timed")
-    ap.add_argument("--trial", action="store_true", help="also time a whole coarse towel trial")
+    ap.add_argument("--trial", action="store_true", help="also whole trials: one, and a batch")
+    ap.add_argument("--trial-batch", type=int, default=4, help="trials of trial-batch (4)")
     ap.add_argument("--no-robots", action="store_true", help="skip what needs the robot packages")
     ap.add_argument("--quick", action="store_true", help="a shorter ceiling (smoke test)")
     ap.add_argument("--out", type=Path, help="results file (default under benchmarks/results/)")
