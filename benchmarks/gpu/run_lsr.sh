@@ -1,0 +1,15 @@
+# LSR training on the GPU machine (see prepare.sh); EP epochs, three runs side by side
+export PYTHONPATH=$PWD/.gpu/site:$PWD/src PYTHONUNBUFFERED=1
+EP=${EP:-200}
+mkdir -p $OUT/runs
+nvidia-smi --query-gpu=name --format=csv,noheader
+run() { timeout 360 python3 -m clothlab.cli.main lsr train "$1" --epochs $EP --device cuda --threads 4 --quiet $3 --out $OUT/runs/$2 > /tmp/$2.log 2>&1; echo "$2 exit $?" >> /tmp/$2.log; }
+start=$(date +%s)
+run .gpu/stack64 normal "" &
+run .gpu/stackhard64 hard "" &
+run .gpu/stack64 noaction --no-action-term &
+wait
+echo "wall $(( $(date +%s) - start )) s"
+for d in $OUT/runs/*/; do [ -f $d/model.pt ] && rm -f $d/last.pt; ls -la $d; done
+for n in normal hard noaction; do echo "== $n"; tail -5 /tmp/$n.log; done > $OUT/train.log
+cat $OUT/train.log
