@@ -31,7 +31,7 @@ import numpy as np
 
 from clothlab.errors import ConfigError
 from clothlab.platform.watchdog import check_state
-from clothlab.platform.world import ClothWorld
+from clothlab.platform.world import ClothWorld, find_member
 
 __all__ = ["ClothBatch", "Lockstep", "WorldView"]
 
@@ -239,53 +239,24 @@ class WorldView:
             self.batch.release(self._name(name))
 
     # --- robots -------------------------------------------------------------------------------
-    def _member(self, prefix: str):
-        if prefix not in self.robots:
-            raise ConfigError(
-                f"no robot {prefix!r} in the world; robots: {', '.join(self.robots) or 'none'}"
-            )
-        return self.robots[prefix]
-
     def member(self, prefix: str):
         """Index maps of robot ``prefix`` in this world."""
-        return self._member(prefix)
+        return find_member(self.robots, prefix)
 
     def set_joint_positions(self, prefix: str, positions: dict[str, float]) -> None:
         """Command joint positions of this world's robot ``prefix`` for the next frame."""
-        from clothlab.platform.robot_bodies import check_joint_names
-
-        member = self._member(prefix)
-        check_joint_names(member, positions)
-        b = self.batch
-        with b.lock:
-            for name, value in positions.items():
-                b._joint_q[member.q_index[name]] = value
-            b._robots_dirty = b._commanded = True
+        with self.batch.lock:
+            self.batch.command_joints(self.member(prefix), positions)
 
     def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
         """Command the planar base pose of this world's robot ``prefix`` [m, rad]."""
-        from clothlab.platform.robot_bodies import base_free_coordinates
-
-        member = self._member(prefix)
-        if member.base_q_start is None:
-            raise ConfigError(f"robot {prefix!r} has a fixed base")
-        s, b = member.base_q_start, self.batch
-        with b.lock:
-            b._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
-            b._robots_dirty = b._commanded = True
+        with self.batch.lock:
+            self.batch.command_base(self.member(prefix), x, y, yaw)
 
     def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
         """World position [m] and rotation of link ``link`` of this world's robot ``prefix``."""
-        from clothlab.platform.world import _quat_xyzw_to_matrix
-
-        member = self._member(prefix)
-        if link not in member.body_index:
-            raise ConfigError(f"{prefix}: no link {link!r}; links: {', '.join(member.body_index)}")
-        b = self.batch
-        with b.lock:
-            b._update_robots()
-            x = b.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
-        return x[:3], _quat_xyzw_to_matrix(x[3:])
+        with self.batch.lock:
+            return self.batch.link_pose(self.member(prefix), link)
 
     # --- stepping -----------------------------------------------------------------------------
     def step_frame(self) -> None:

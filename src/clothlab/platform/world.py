@@ -36,6 +36,14 @@ def _free_safe_qd(qd: np.ndarray, model) -> np.ndarray:
     return np.zeros(n_qd)
 
 
+def find_member(robots: dict, prefix: str):
+    """``robots[prefix]``, or a ConfigError listing the prefixes there are."""
+    if prefix not in robots:
+        listed = ", ".join(robots) or "none"
+        raise ConfigError(f"no robot {prefix!r} in the world; robots: {listed}")
+    return robots[prefix]
+
+
 class ClothWorld:
     """A simulated cloth on a table.
 
@@ -264,9 +272,12 @@ class ClothWorld:
     # --- robots -----------------------------------------------------------------------------
     def set_joint_positions(self, prefix: str, positions: dict[str, float]) -> None:
         """Command joint positions of robot ``prefix`` (URDF joint names) for the next frame."""
+        self.command_joints(self._member(prefix), positions)
+
+    def command_joints(self, member, positions: dict[str, float]) -> None:
+        """:meth:`set_joint_positions` for a member's index maps (:meth:`member`)."""
         from clothlab.platform.robot_bodies import check_joint_names
 
-        member = self._member(prefix)
         check_joint_names(member, positions)
         for name, value in positions.items():
             self._joint_q[member.q_index[name]] = value
@@ -274,20 +285,28 @@ class ClothWorld:
 
     def set_base_pose(self, prefix: str, x: float, y: float, yaw: float) -> None:
         """Command the planar base pose of robot ``prefix`` relative to its mount [m, rad]."""
+        self.command_base(self._member(prefix), x, y, yaw)
+
+    def command_base(self, member, x: float, y: float, yaw: float) -> None:
+        """:meth:`set_base_pose` for a member's index maps."""
         from clothlab.platform.robot_bodies import base_free_coordinates
 
-        member = self._member(prefix)
         if member.base_q_start is None:
-            raise ConfigError(f"robot {prefix!r} has a fixed base")
+            raise ConfigError(f"robot {member.prefix!r} has a fixed base")
         s = member.base_q_start
         self._joint_q[s : s + 7] = base_free_coordinates(member, x, y, yaw)
         self._robots_dirty = self._commanded = True
 
     def body_pose(self, prefix: str, link: str) -> tuple[np.ndarray, np.ndarray]:
         """World position [m] and rotation matrix of link ``link`` of robot ``prefix``."""
-        member = self._member(prefix)
+        return self.link_pose(self._member(prefix), link)
+
+    def link_pose(self, member, link: str) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`body_pose` for a member's index maps."""
         if link not in member.body_index:
-            raise ConfigError(f"{prefix}: no link {link!r}; links: {', '.join(member.body_index)}")
+            raise ConfigError(
+                f"{member.prefix}: no link {link!r}; links: {', '.join(member.body_index)}"
+            )
         self._update_robots()
         x = self.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
         return x[:3], _quat_xyzw_to_matrix(x[3:])
@@ -297,11 +316,7 @@ class ClothWorld:
         return self._member(prefix)
 
     def _member(self, prefix: str):
-        if prefix not in self.robots:
-            raise ConfigError(
-                f"no robot {prefix!r} in the world; robots: {', '.join(self.robots) or 'none'}"
-            )
-        return self.robots[prefix]
+        return find_member(self.robots, prefix)
 
     def _update_robots(self) -> None:
         """Pose the robot bodies from the commanded joints (forward kinematics), if changed.
