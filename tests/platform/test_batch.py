@@ -80,6 +80,7 @@ def test_view_indices_are_local_and_checked():
     starts = _starts(mesh, scene)
     batch = ClothBatch(scene, mesh, np.stack(starts))
     v = batch.view(1)
+    assert batch.anchors.capacity == 2 * 64  # every world has its own anchor slots
     assert np.allclose(v.positions(), starts[1], atol=1e-6)
     assert v.particle_count == mesh.vertex_count
     with pytest.raises(ConfigError, match="must lie in"):

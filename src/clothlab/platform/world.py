@@ -80,7 +80,7 @@ class ClothWorld:
         self.solver = self._build_solver()
         from clothlab.platform.anchors import AnchorSlots
 
-        self.anchors = AnchorSlots(min(anchor_capacity, mesh.vertex_count), self.device)
+        self.anchors = AnchorSlots(min(anchor_capacity, self.particle_count), self.device)
         self._flags = self.model.particle_flags.numpy().copy()
         self._masses = self.model.particle_mass.numpy().astype(np.float64)
         self._graph = None
