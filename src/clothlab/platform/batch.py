@@ -106,8 +106,7 @@ class ClothBatch(ClothWorld):
         with self.lock:
             if self._robots_moving:
                 self._robots_dirty = True  # a world that got no command this frame stops
-            super().step_frame()
-            self._positions_cache = None
+            super().step_frame()  # the positions cache is keyed by the frame it read
 
     @property
     def force_twin(self) -> ClothWorld:
