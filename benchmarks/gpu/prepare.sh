@@ -11,7 +11,7 @@
 set -euo pipefail
 PY=${PY:-.venv/bin/python}
 grep -qx '/.gpu/' .git/info/exclude || echo '/.gpu/' >> .git/info/exclude
-mkdir -p .gpu/w1 .gpu/w2 .gpu/w3 .gpu/rest .gpu/dl .gpu/site
+mkdir -p .gpu/w1 .gpu/w2 .gpu/w3 .gpu/rest .gpu/dl
 P="--no-deps --only-binary=:all: --python-version 3.12 --implementation cp
    --platform manylinux_2_28_x86_64 --platform manylinux_2_17_x86_64 --platform manylinux2014_x86_64"
 W=$(grep -i '^warp-lang==' requirements.lock); N=$(grep -i '^newton==' requirements.lock)
@@ -22,8 +22,9 @@ split -b 50M .gpu/dl/warp_lang-*.whl .gpu/dl/warp.part.
 mv .gpu/dl/warp.part.aa .gpu/w1/; mv .gpu/dl/warp.part.ab .gpu/w2/; mv .gpu/dl/warp.part.ac .gpu/w3/
 mv .gpu/dl/newton-*.whl .gpu/dl/tqdm-*.whl .gpu/rest/
 # pure-Python packages the LSR training imports, unpacked (no install step there)
-$PY -m pip download -q --no-deps -d .gpu/dl "$T" "$X"
-(cd .gpu/site && for w in ../dl/*.whl; do unzip -q -o "$w"; done)
+rm -rf .gpu/site .gpu/sitedl && mkdir -p .gpu/site .gpu/sitedl
+$PY -m pip download -q --no-deps -d .gpu/sitedl "$T" "$X"
+(cd .gpu/site && for w in ../sitedl/*.whl; do unzip -q -o "$w"; done)
 # the Panda URDFs (primitive collisions need no meshes): robot scenarios on the GPU
 R=$($PY -c "from clothlab.robots.assets import robots_dir; print(robots_dir())")
 D=.gpu/erd/share/example-robot-data/robots/panda_description/urdf

@@ -89,8 +89,9 @@ def test_eval_writes_json_and_markdown(run, capsys):
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["lsr", "fold", "RUN", "--goal", "g.png"], "folding dataset"),
-        (["lsr", "dataset", "folding"], "issue 8"),
+        (["lsr", "fold", "RUN", "--goals", "TL+XX", "--out", "o"], "a folding state is"),
+        (["lsr", "dataset", "folding", "--pairs", "1", "--out", "d"], "n_pairs must be >= 2"),
+        (["lsr", "dataset", "folding", "--steps", "0", "--out", "d"], "steps per episode"),
         (["lsr", "train", "no-such-dir", "--out", "x"], "no manifest.json"),
         (["lsr", "render", "0123|-|-", "--out", "x.png"], "at most 3"),
         (["lsr", "build", "no-such-run"], "model.json"),
@@ -100,6 +101,11 @@ def test_bad_input_exits_2_with_a_message(argv, needle, tmp_path, monkeypatch, c
     monkeypatch.chdir(tmp_path)
     assert main(argv) == 2
     assert needle in capsys.readouterr().err
+
+
+def test_fold_refuses_a_stacking_run(run, tmp_path, capsys):
+    assert main(["lsr", "fold", str(run), "--goals", "TL", "--out", str(tmp_path / "f")]) == 2
+    assert "lsr dataset folding" in capsys.readouterr().err
 
 
 def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, capsys):
@@ -116,12 +122,14 @@ def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, caps
     assert "lsr build" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("cmd", ["dataset stacking", "train", "build", "plan", "eval", "fold"])
+@pytest.mark.parametrize(
+    "cmd", ["dataset stacking", "dataset folding", "train", "build", "plan", "eval", "fold"]
+)
 def test_help_lists_defaults(cmd, capsys):
     with pytest.raises(SystemExit) as exit_:
         main(["lsr", *cmd.split(), "--help"])
     assert exit_.value.code == 0
     out = capsys.readouterr().out
     assert "usage: clothlab lsr" in out
-    if cmd in ("dataset stacking", "train", "eval"):
+    if cmd in ("dataset stacking", "dataset folding", "train", "eval", "fold"):
         assert "default" in out

@@ -35,15 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     _register_build(group)
     _register_plan(group)
     _register_eval(group)
-    f = group.add_parser(
-        "fold",
-        help="execute a folding plan on the simulated cloth (not built yet)",
-        description="Not built yet: needs the simulated T-shirt folding dataset and an executor "
-        "of pick-and-place folds in the cloth world. The command says exactly what is missing.",
-    )
-    f.add_argument("run_dir", metavar="RUN", help=_RUN_HELP)
-    f.add_argument("--goal", required=True, metavar="IMG", help="goal image of the folded cloth")
-    f.set_defaults(run=_run_fold)
+    _register_fold(group)
 
 
 def _register_dataset(group: argparse._SubParsersAction) -> None:
@@ -93,11 +85,66 @@ def _register_dataset(group: argparse._SubParsersAction) -> None:
     s.set_defaults(run=_run_dataset_stacking)
     f = kinds.add_parser(
         "folding",
-        help="T-shirt folding in the simulator (not built yet)",
-        description="Not built yet: needs the simulator's folding generator (issue 8).",
+        help="corner folds of a simulated square towel: 16 states",
+        description="Simulate folding episodes on a Newton towel (30 x 30 cm, VBD with "
+        "self-contact): each starts flat and takes random corner folds and unfolds with a "
+        "declared pick-and-place primitive; the top camera's pictures before and after each "
+        "action become action pairs, u = (pick row, pick col, release row, release col, h) in "
+        "256 px canvas pixels; a no-action pair shows one simulated cloth twice with its own "
+        "appearance noise. Writes DIR/manifest.json, DIR/pairs.jsonl, DIR/images/shard-*.npz.",
+        epilog="Example: clothlab lsr dataset folding --pairs 1283 --workers 2 --out data/fold "
+        "(about 1 s of CPU per simulated fold). See docs/lsr.md, 'The folding task'.",
     )
-    f.add_argument("--out", metavar="DIR", help="dataset folder to write")
+    f.add_argument("--pairs", type=int, default=1283, metavar="N",
+                   help="tuples (default 1283, Paper B's folding set)")  # fmt: skip
+    f.add_argument("--no-action-fraction", type=float, default=0.37, metavar="F",
+                   help="share of no-action pairs (default 0.37, Paper B)")  # fmt: skip
+    f.add_argument("--steps", type=int, default=8, metavar="N",
+                   help="actions per episode, each episode starting flat (default 8)")  # fmt: skip
+    f.add_argument("--image-size", type=int, default=64, metavar="PX",
+                   help="image side in px (default 64 for a CPU; Paper B: 256)")  # fmt: skip
+    f.add_argument("--seed", type=int, default=0, metavar="N", help="seed (default 0)")
+    f.add_argument("--sim-device", default="cpu", help="Warp device of the simulation (cpu)")
+    f.add_argument("--overwrite", action="store_true", help="replace an existing DIR")
+    f.add_argument("--quiet", action="store_true", help="no progress bar")
+    f.add_argument("--out", required=True, metavar="DIR", help="dataset folder to write")
+    from clothlab.cli.executor_args import add_executor_args
+
+    add_executor_args(f, "episode")
     f.set_defaults(run=_run_dataset_folding)
+
+
+def _register_fold(group: argparse._SubParsersAction) -> None:
+    f = group.add_parser(
+        "fold",
+        help="execute visual action plans on the simulated towel, with re-planning, and score them",
+        description="For every goal fold: fold a fresh towel into the goal with the scripted "
+        "primitive and take its picture; then, from a flat towel, plan on the roadmap, execute "
+        "the APN's first action with the pick-and-place primitive, observe and re-plan until the "
+        "goal's node is reached. Scores system success and correct transitions from the "
+        "simulator's true state, the initial visual and action plans, and E_f per fold. Writes "
+        "OUT/fold.json, OUT/fold.md and a picture strip per run.",
+        epilog="Example: clothlab lsr fold runs/fold --goals all --repeats 5 --out folds/",
+    )
+    f.add_argument(
+        "run_dir", metavar="RUN", help="a run trained on 'lsr dataset folding' data, built"
+    )
+    f.add_argument("--goals", default="all", metavar="all|S,S",
+                   help="goal states ('TL', 'TL+BR', ...; corners TL TR BR BL joined by +), "
+                   "comma-separated, or all: TL, TL+TR, TL+BR, TL+TR+BR, TL+TR+BR+BL")  # fmt: skip
+    f.add_argument("--repeats", type=int, default=5, metavar="N", help="runs per goal (5)")
+    f.add_argument("--max-actions", type=int, default=8, metavar="N",
+                   help="most actions per run (8)")  # fmt: skip
+    f.add_argument("--fallback", type=int, default=3, metavar="N",
+                   help="further-away nodes tried when the nearest are not joined (3)")  # fmt: skip
+    f.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the goal folds (0)")
+    f.add_argument("--data", metavar="DIR", help=_DATA_HELP)
+    f.add_argument("--device", help=_DEVICE_HELP)
+    f.add_argument("--sim-device", default="cpu", help="Warp device of the simulation (cpu)")
+    f.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
+    f.add_argument("--quiet", action="store_true", help="no progress bar")
+    f.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    f.set_defaults(run=_run_fold)
 
 
 def _register_render(group: argparse._SubParsersAction) -> None:
@@ -342,9 +389,23 @@ def _run_dataset_stacking(args: argparse.Namespace) -> int:
 
 
 def _run_dataset_folding(args: argparse.Namespace) -> int:
-    from clothlab.analysis.lsr.jobs import dataset_folding_job
+    from clothlab.analysis.lsr.jobs_fold import dataset_folding_job
+    from clothlab.cli.executor_args import executor_settings
 
-    print(dataset_folding_job(args.out).text)  # raises
+    summary = dataset_folding_job(
+        args.out,
+        n_pairs=args.pairs,
+        no_action_fraction=args.no_action_fraction,
+        steps=args.steps,
+        image_size=args.image_size,
+        seed=args.seed,
+        workers=args.workers,
+        device=args.sim_device,
+        overwrite=args.overwrite,
+        quiet=args.quiet,
+        **executor_settings(args),
+    )
+    print(summary.text)
     return 0
 
 
@@ -442,7 +503,21 @@ def _run_eval(args: argparse.Namespace) -> int:
 
 
 def _run_fold(args: argparse.Namespace) -> int:
-    from clothlab.analysis.lsr.jobs import fold_job
+    from clothlab.analysis.lsr.jobs_fold import fold_job
 
-    print(fold_job(args.run_dir, args.goal).text)  # raises
-    return 0
+    summary = fold_job(
+        args.run_dir,
+        args.out,
+        goals=args.goals,
+        repeats=args.repeats,
+        max_actions=args.max_actions,
+        fallback=args.fallback,
+        seed=args.seed,
+        data_dir=args.data,
+        device=args.device,
+        sim_device=args.sim_device,
+        threads=args.threads,
+        quiet=args.quiet,
+    )
+    print(summary.text)
+    return 0 if summary.ok else 1

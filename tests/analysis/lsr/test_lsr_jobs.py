@@ -6,10 +6,7 @@ import numpy as np
 import pytest
 
 from clothlab.analysis.lsr.jobs import (
-    LsrNotBuiltError,
-    dataset_folding_job,
     dataset_stacking_job,
-    fold_job,
     format_state,
     parse_state,
     render_job,
@@ -145,10 +142,3 @@ def test_strip_draws_the_stacking_action():
     red = (strip[..., 0] > 180) & (strip[..., 1] < 80) & (strip[..., 2] < 80)
     assert strip.shape[1] == 2 * 128 + 3 * 8 and red[:, : 8 + 128].sum() > 50
     assert red[:, 8 + 128 :].sum() == 0
-
-
-def test_folding_commands_say_what_is_missing():
-    for job in (dataset_folding_job, fold_job):
-        with pytest.raises(LsrNotBuiltError, match="issue 8") as err:
-            job()
-        assert "folding dataset" in str(err.value)

@@ -8,7 +8,7 @@ One function per command (the CLI only parses flags and prints the returned summ
 - :func:`~clothlab.analysis.lsr.jobs_build.build_job` (``lsr build``),
   :func:`~clothlab.analysis.lsr.jobs_plan.plan_job` (``lsr plan``) and
   :func:`~clothlab.analysis.lsr.jobs_eval.eval_job` (``lsr eval``) live in their own modules.
-- :func:`dataset_folding_job` and :func:`fold_job` refuse with what is missing.
+- the folding task's jobs live in :mod:`~clothlab.analysis.lsr.jobs_fold`.
 
 Shared here: :class:`LsrSummary`, the per-task defaults (:data:`TASK_DEFAULTS`), the stacking
 state text form (``01|2|3``: columns left to right, box ids ground first, ``-`` for an empty
@@ -25,16 +25,12 @@ from pathlib import Path
 from typing import Any
 
 from clothlab.analysis.lsr.jobs_run import write_png
-from clothlab.errors import ClothlabError, ConfigError
+from clothlab.errors import ConfigError
 
 __all__ = [
-    "FOLDING_MISSING",
     "TASK_DEFAULTS",
-    "LsrNotBuiltError",
     "LsrSummary",
-    "dataset_folding_job",
     "dataset_stacking_job",
-    "fold_job",
     "format_state",
     "parse_state",
     "render_job",
@@ -50,19 +46,6 @@ TASK_DEFAULTS: dict[str, dict[str, Any]] = {
 }
 """Paper B's τ search settings per task; stacking moves are reversible, so undirected."""
 _OTHER_TASK = {"c_max": 1, "tau_range": (0.0, 3.0), "directed": True}
-
-FOLDING_MISSING = (
-    "the simulated T-shirt folding dataset — pairs of top-view images of the cloth before and "
-    "after one pick-and-place fold with u = (pick row, pick col, release row, release col, "
-    "height), about 37 % no-action pairs from perturbing the cloth (SPEC §9) — whose generator "
-    "in the simulator (a folding strategy driving the Pandas on the Newton cloth and rendering "
-    "the top camera) is not built yet (issue 8, the folding part of the Latent Space Roadmap)"
-)
-"""What ``lsr dataset folding`` and ``lsr fold`` are missing."""
-
-
-class LsrNotBuiltError(ClothlabError):
-    """A command of the LSR workflow that needs a part of clothlab that does not exist yet."""
 
 
 @dataclass(frozen=True)
@@ -150,29 +133,6 @@ def dataset_stacking_job(
         f"{m['n_no_action']} no-action), {m['n_images']} images of {image_size} px"
     )
     return LsrSummary(text, (folder,))
-
-
-def dataset_folding_job(*_: Any, **__: Any) -> LsrSummary:
-    """``lsr dataset folding``: not built yet.
-
-    Raises:
-        LsrNotBuiltError: Always; the message says what is missing.
-    """
-    raise LsrNotBuiltError(f"lsr dataset folding is not available yet: it needs {FOLDING_MISSING}")
-
-
-def fold_job(*_: Any, **__: Any) -> LsrSummary:
-    """``lsr fold``: not built yet.
-
-    Raises:
-        LsrNotBuiltError: Always; the message says what is missing.
-    """
-    raise LsrNotBuiltError(
-        f"lsr fold is not available yet. It needs (1) {FOLDING_MISSING}; (2) a run trained and "
-        "built on that dataset ('lsr train', 'lsr build'); (3) an executor that turns a proposed "
-        "(pick, release, height) action into a Panda pick-and-place in the cloth world and "
-        "re-plans from the new top-camera image"
-    )
 
 
 def render_job(
