@@ -7,7 +7,7 @@
 #   2. carry [".gpu/w2"]:  cp .gpu/w2/* $HOME/wp/
 #   3. carry [".gpu/w3", ".gpu/rest", ".gpu/erd"]:  bash benchmarks/gpu/run_bench.sh
 # and, in a call of its own, the LSR training (only torch needed):
-#   carry [".gpu/site", ".gpu/stack64", ".gpu/stackhard64"]:  bash benchmarks/gpu/run_lsr.sh
+#   carry [".gpu/site", ".gpu/stack64", ".gpu/stackhard64", ".gpu/fold64"]:  bash benchmarks/gpu/run_lsr.sh
 set -euo pipefail
 PY=${PY:-.venv/bin/python}
 grep -qx '/.gpu/' .git/info/exclude || echo '/.gpu/' >> .git/info/exclude
@@ -32,4 +32,6 @@ mkdir -p $D && cp "$R"/panda_description/urdf/panda.urdf "$R"/panda_description/
 # the box-stacking pair datasets at 64 px (Paper B's 2500 tuples)
 [ -d .gpu/stack64 ] || .venv/bin/clothlab lsr dataset stacking --pairs 2500 --image-size 64 --out .gpu/stack64
 [ -d .gpu/stackhard64 ] || .venv/bin/clothlab lsr dataset stacking --variant hard --pairs 2500 --image-size 64 --out .gpu/stackhard64
+# the simulated folding set of 'lsr dataset folding', if one was made here (64 px, a few MB)
+[ -d data/lsr-fold/data ] && rm -rf .gpu/fold64 && cp -a data/lsr-fold/data .gpu/fold64
 du -sh .gpu/*

@@ -1,4 +1,4 @@
-# LSR training on the GPU machine (see prepare.sh); EP epochs, three runs side by side
+# LSR training on the GPU machine (see prepare.sh); EP epochs, three or four runs side by side
 export PYTHONPATH=$PWD/.gpu/site:$PWD/src PYTHONUNBUFFERED=1
 EP=${EP:-200}
 mkdir -p $OUT/runs
@@ -8,8 +8,10 @@ start=$(date +%s)
 run .gpu/stack64 normal "" &
 run .gpu/stackhard64 hard "" &
 run .gpu/stack64 noaction --no-action-term &
+# the simulated folding set, if carried (prepare.sh copies data/lsr-fold/data there), EPF epochs
+[ -d .gpu/fold64 ] && EP=${EPF:-500} run .gpu/fold64 folding "--latent 16" &
 wait
 echo "wall $(( $(date +%s) - start )) s"
 for d in $OUT/runs/*/; do [ -f $d/model.pt ] && rm -f $d/last.pt; ls -la $d; done
-for n in normal hard noaction; do echo "== $n"; tail -5 /tmp/$n.log; done > $OUT/train.log
+for n in normal hard noaction folding; do [ -f /tmp/$n.log ] || continue; echo "== $n"; tail -5 /tmp/$n.log; done > $OUT/train.log
 cat $OUT/train.log

@@ -13,7 +13,14 @@ from clothlab.analysis.lsr.data import load_pair_dataset
 from clothlab.analysis.lsr.folding import FoldTaskCfg, parse_fold_state
 from clothlab.analysis.lsr.jobs import train_job
 from clothlab.analysis.lsr.jobs_build import build_job
-from clothlab.analysis.lsr.jobs_fold import dataset_folding_job, fold_job, node_states
+from clothlab.analysis.lsr.jobs_fold import (
+    _no_plan,
+    _one_step,
+    dataset_folding_job,
+    fold_job,
+    node_states,
+    read_action,
+)
 from clothlab.cli.main import main
 from clothlab.errors import ConfigError
 
@@ -43,6 +50,8 @@ def test_the_dataset_holds_true_states_and_pixel_actions(root):
             assert len(s1 ^ s2) == 1  # one corner changed
             assert len(p.u) == 5 and all(0 <= v <= 255 for v in p.u[:4]) and p.u[4] in (0, 1)
             assert p.u[4] == int(len(s2) < len(s1))  # unfolds pick the top layer
+            # the pixels, read back through the camera, name the action the pair shows
+            assert read_action(np.array(p.u, float), FoldTaskCfg()) == _one_step(p.s1, p.s2)
         else:
             assert s1 == s2 and p.u == ()
 
@@ -60,6 +69,7 @@ def test_fold_writes_scores_from_the_true_state(root, capsys):
     rec = json.loads((out / "fold.json").read_text())
     run = rec["runs"][0]
     assert code == 0 and run["goal"] == "TL" and run["goal_picture_state"] == "TL"
+    assert not run["skipped"] and run["goal_picture_attempts"] >= 1
     assert run["reason"] in ("goal", "no path", "max steps") and run["n_actions"] <= 2
     assert run["success"] == (run["final_state"] == "TL")
     for step in run["steps"]:
@@ -95,3 +105,20 @@ def test_task_cfg_round_trips_through_the_manifest(root):
     meta = load_pair_dataset(root / "data", verify=False, images=False).manifest["meta"]
     assert FoldTaskCfg(**meta["cfg"]["task"]) == FoldTaskCfg()
     assert np.isclose(meta["cfg"]["no_action_fraction"], 0.37)
+
+
+def test_a_plan_never_made_is_right_only_in_the_goal_state():
+    assert _no_plan("TL", "TL", "TL")["visual"] is True
+    assert _no_plan("flat", "TL", "TL") == {"visual": False, "action": False, "path_states": ["TL"]}
+    assert _no_plan("TL", "flat", "TL")["action"] is False
+
+
+def test_goals_are_parsed_and_deduplicated(root, tmp_path):
+    with pytest.raises(ConfigError, match="a folding state is"):
+        fold_job(root / "run", tmp_path, goals="TL+QQ")
+    out = tmp_path / "f"
+    fold_job(root / "run", out, goals="tl,TL", repeats=1, max_actions=1, quiet=True)
+    rec = json.loads((out / "fold.json").read_text())
+    assert (
+        list(rec["per_goal"]) == ["TL"] and rec["total"]["runs"] + rec["total"]["not_scored"] == 1
+    )

@@ -60,11 +60,11 @@ def test_sixteen_states_round_trip_their_text():
     for s in states:
         assert parse_fold_state(format_fold_state(s)) == s
     assert format_fold_state(frozenset({"BR", "TL"})) == "TL+BR"
-    assert parse_fold_state("bl, tr") == frozenset({"BL", "TR"})
+    assert parse_fold_state(" bl+tr ") == frozenset({"BL", "TR"})
     assert format_fold_state(None) == "?"
 
 
-@pytest.mark.parametrize("text", ["", "TL+TL", "XX", "TL+", "flat+TL"])
+@pytest.mark.parametrize("text", ["", "TL+TL", "XX", "TL+", "flat+TL", "TL,BR"])
 def test_bad_state_text_is_refused(text):
     with pytest.raises(ConfigError, match="a folding state is"):
         parse_fold_state(text)
@@ -156,3 +156,17 @@ def test_render_noise_is_seeded_and_returned():
     assert np.array_equal(a, b) and np.allclose(ra, rb) and np.allclose(ta, tb)
     assert not np.array_equal(a, c)
     assert np.abs(ta).max() <= cfg.shift_m and np.allclose(ra @ ra.T, np.eye(2))
+
+
+def test_a_rendered_flap_sits_where_the_returned_transform_puts_it():
+    cfg = FoldRenderCfg(image_size=256, gain=0.0)
+    rng = np.random.default_rng(11)
+    img, (rot, shift) = render_fold(ideal(frozenset({"BR"})), MESH.faces, CFG.view_side_m, cfg, rng)
+    yellow = (img[..., 0] > 150) & (img[..., 1] > 120) & (img[..., 2] < 120)
+    ys, xs = np.nonzero(yellow)
+    # the BR flap is the triangle (target, two edge points): its centroid, moved like the cloth
+    home, target = CFG.home_xy("BR"), CFG.target_xy("BR")
+    edge = 0.5 * CFG.fold_fraction * CFG.side_m
+    tri = np.array([target, home + np.array([-edge, 0.0]), home + np.array([0.0, edge])])
+    centre = xy_to_pixel(tri.mean(axis=0) @ rot.T + shift, CFG.view_side_m)
+    assert np.allclose([ys.mean(), xs.mean()], centre, atol=1.5)

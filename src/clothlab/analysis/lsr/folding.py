@@ -63,7 +63,9 @@ class FoldTaskCfg:
     material: str = "cotton-terry"
     """Cloth material (:data:`clothlab.cloth.materials.MATERIALS`)."""
     cells: int = 10
-    """Mesh cells along a side (even: the alternating diagonals then run along every fold line)."""
+    """Mesh cells along a side, even. A fold line runs along the mesh's alternating diagonals
+    when ``fold_fraction · cells / 2`` is an even whole number (defaults: 4); otherwise it
+    crosses cells and the fold bunches up."""
     physics_rate_hz: float = 250.0
     """VBD substep rate [Hz] (a divisor of the 1 kHz control rate)."""
     iterations: int = 5
@@ -171,12 +173,12 @@ def format_fold_state(state: frozenset | None) -> str:
 
 
 def parse_fold_state(text: str) -> frozenset:
-    """Inverse of :func:`format_fold_state` (also accepts ``,`` between corners, any case).
+    """Inverse of :func:`format_fold_state` (any case).
 
     Raises:
         ConfigError: Not ``flat`` or a list of distinct corner names.
     """
-    t = text.strip().upper().replace(",", "+")
+    t = text.strip().upper()
     if t == "FLAT":
         return frozenset()
     parts = [p.strip() for p in t.split("+")]

@@ -82,6 +82,11 @@ class FoldPairsCfg:
             raise ConfigError(
                 f"no_action_fraction must be in [0, 1), got {self.no_action_fraction}"
             )
+        if self.n_action < 1:
+            raise ConfigError(
+                f"{self.n_pairs} tuples with a no-action share of {self.no_action_fraction} "
+                "leave no action pair; use more pairs or a smaller share"
+            )
         if not 1 <= self.steps <= 100:
             raise ConfigError(f"steps per episode must be in 1–100, got {self.steps}")
 
@@ -114,7 +119,8 @@ def run_episode(job: tuple[FoldTaskCfg, int, int, str]) -> dict[str, Any]:
         action = options[int(rng.integers(len(options)))]
         e = sim.do(action, rng)
         positions.append(sim.positions().astype(np.float32))
-        states.append(format_fold_state(sim.state()))
+        broken = sim.world.check() is not None
+        states.append("?" if broken else format_fold_state(sim.state()))
         actions.append({"kind": action.kind, "corner": action.corner,
                         "pick_xy": e.pick_xy.tolist(), "release_xy": e.release_xy.tolist(),
                         "h": int(e.top_layer), "grasped": e.grasped})  # fmt: skip

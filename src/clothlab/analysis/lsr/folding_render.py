@@ -111,7 +111,8 @@ def render_fold(
     gain = 1.0 + (rng.uniform(-cfg.gain, cfg.gain) if rng is not None else 0.0)
     img = np.empty((CANVAS_PX, CANVAS_PX, 3), np.uint8)
     img[:] = np.clip(np.array(cfg.table_rgb) * gain, 0, 255).astype(np.uint8)
-    px = xy_to_pixel(tri[:, :, :2], view_side_m)[..., ::-1] + 0.5  # (x, y) = (col, row)
+    px = xy_to_pixel(tri[:, :, :2], view_side_m)[..., ::-1]  # (x, y) = (col, row); OpenCV
+    # puts pixel centres on whole numbers, as xy_to_pixel does
     front, back = np.array(cfg.front_rgb, float), np.array(cfg.back_rgb, float)
     for f in np.argsort(tri[:, :, 2].mean(axis=1), kind="stable"):
         colour = (front if nz[f] > 0 else back) * (0.55 + 0.45 * abs(nz[f])) * gain

@@ -14,7 +14,8 @@
    *system success* (the final true state is the goal state), *transitions* (an executed action
    is correct when the true state after it is the state of the node the plan went to, and
    differs from the state before), the *initial plans* (visual plan P_I: every node of the first
-   plan's first path has a state label one legal action from the previous, ending at the goal;
+   plan's first path has a state label one legal action from the previous, starting at the true
+   start state and ending at the goal;
    action plan P_u: every proposed action of that path, read back as the nearest symbolic
    action, is the one between its node labels), and per executed fold the top-view area ratio
    ``A_f / A_i`` (the protocol's visible-area measurement) with
@@ -55,8 +56,11 @@ __all__ = [
     "ideal_area_ratio",
     "node_states",
     "read_action",
+    "top_layer",
 ]
 
+_GOAL_ATTEMPTS = 3
+"""Scripted tries at a goal picture before the run is left out of the scores."""
 GOAL_FOLDS: tuple[str, ...] = ("TL", "TL+TR", "TL+BR", "TL+TR+BR", "TL+TR+BR+BL")
 """Five goal folds of increasing length (1, 2, 2, 3 and 4 folds from flat), as Paper B's five
 T-shirt folds (2, 2, 3, 3, 4)."""
@@ -128,6 +132,11 @@ def ideal_area_ratio(state: frozenset, action: FoldAction, task: FoldTaskCfg) ->
     return after / before
 
 
+def top_layer(u: np.ndarray) -> bool:
+    """The pick height flag of a proposed action: ``h >= 0.5`` (the APN's output is real)."""
+    return len(u) > 4 and float(u[4]) >= 0.5
+
+
 def read_action(u: np.ndarray, task: FoldTaskCfg) -> FoldAction | None:
     """The symbolic action a proposed ``u`` stands for, or ``None`` if it is none of them.
 
@@ -146,7 +155,7 @@ def read_action(u: np.ndarray, task: FoldTaskCfg) -> FoldAction | None:
         return min(spots, key=lambda s: float(np.linalg.norm(s[2] - xy)))[:2]
 
     (pc, pw), (rc, rw) = nearest(pick), nearest(release)
-    h = round(float(u[4])) if len(u) > 4 else 0
+    h = int(top_layer(u))
     if pc != rc:
         return None
     if (pw, rw, h) == ("home", "target", 0):
@@ -179,7 +188,7 @@ def _one_step(a: str, b: str) -> FoldAction | None:
     return None
 
 
-def _initial_plans(p, roadmap, apn, labels, goal: str, task: FoldTaskCfg) -> dict[str, Any]:
+def _initial_plans(p, roadmap, apn, labels, start: str, goal: str, task) -> dict[str, Any]:
     from clothlab.analysis.lsr.planner import path_actions
 
     if not p.found:
@@ -187,22 +196,36 @@ def _initial_plans(p, roadmap, apn, labels, goal: str, task: FoldTaskCfg) -> dic
     path = p.paths[0]
     states = [labels[v] for v in path]
     steps = [_one_step(a, b) for a, b in itertools.pairwise(states)]
-    visual = states[-1] == goal and all(s is not None for s in steps)
+    visual = states[0] == start and states[-1] == goal and all(s is not None for s in steps)
     acts = path_actions(roadmap, path, apn.predict)
     action = visual and all(read_action(u, task) == s for u, s in zip(acts, steps, strict=True))
     return {"visual": bool(visual), "action": bool(action), "path_states": states}
+
+
+def _no_plan(start: str, label: str, goal: str) -> dict[str, Any]:
+    """The initial plans of a run whose first observation already matched the goal's node.
+
+    Correct only if the towel really is in the goal state and the node says so.
+    """
+    ok = start == goal == label
+    return {"visual": ok, "action": ok, "path_states": [label]}
 
 
 def _goal_picture(goal: frozenset, task, render_cfg, rng, device):
     from clothlab.analysis.lsr.folding_render import render_fold
     from clothlab.analysis.lsr.folding_sim import FoldSim
 
-    sim = FoldSim(task, device)
-    for c in CORNERS:
-        if c in goal:
-            sim.do(FoldAction("fold", c), rng)
+    attempt = 0
+    while attempt < _GOAL_ATTEMPTS:
+        attempt += 1
+        sim = FoldSim(task, device)
+        for c in CORNERS:
+            if c in goal:
+                sim.do(FoldAction("fold", c), rng)
+        if sim.state() == goal:
+            break
     img, _ = render_fold(sim.positions(), sim.faces, task.view_side_m, render_cfg)
-    return img, sim.state()
+    return img, sim.state(), attempt
 
 
 def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
@@ -215,9 +238,13 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
     task, render_cfg, roadmap = ctx["task"], ctx["render"], ctx["roadmap"]
     apn, labels = ctx["apn"], ctx["labels"]
     goal = parse_fold_state(goal_text)
-    goal_img, goal_true = _goal_picture(goal, task, render_cfg, rng, ctx["sim_device"])
+    goal_img, goal_true, attempts = _goal_picture(goal, task, render_cfg, rng, ctx["sim_device"])
     tag = f"{goal_text.replace('+', '-')}-{rep}"
     ctx["write_png"](out / f"goal-{tag}.png", goal_img)
+    if goal_true != goal:
+        return {"goal": goal_text, "repeat": rep, "skipped": True,
+                "reason": f"the scripted folds missed the goal {_GOAL_ATTEMPTS} times (last: "
+                          f"{format_fold_state(goal_true)}); not scored"}  # fmt: skip
     z_goal = encode(ctx["run"], goal_img[None])[0][0]
     goal_node = int(roadmap.nearest_nodes(z_goal, 1)[0])
     sim = FoldSim(task, ctx["sim_device"])
@@ -235,7 +262,8 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
             break
         p = plan(roadmap, z, z_goal, fallback=ctx["fallback"])
         if first is None:
-            first = _initial_plans(p, roadmap, apn, labels, goal_text, task)
+            first = _initial_plans(p, roadmap, apn, labels, format_fold_state(sim.state()),
+                                   goal_text, task)  # fmt: skip
         if not p.found or p.n_steps == 0:
             reason = "no path"
             break
@@ -245,7 +273,7 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
         before_area = visible_area_m2(sim.positions(), sim.faces)
         pick = pixel_to_xy(u[0:2], task.view_side_m)
         release = pixel_to_xy(u[2:4], task.view_side_m)
-        done = sim.execute(pick, release, bool(round(float(u[4]))))
+        done = sim.execute(pick, release, top_layer(u))
         after_state = format_fold_state(sim.state())
         after_area = visible_area_m2(sim.positions(), sim.faces)
         planned = labels[path[1]]
@@ -255,7 +283,7 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
                 "correct": after_state == planned and after_state != before_state,
                 "area_ratio": after_area / before_area}  # fmt: skip
         act = _one_step(before_state, after_state)
-        if act is not None:
+        if act is not None and act.kind == "fold":
             r_star = ideal_area_ratio(parse_fold_state(before_state), act, task)
             step["ideal_ratio"] = r_star
             step["E_f_pct"] = 100.0 / r_star * abs(step["area_ratio"] - r_star)
@@ -268,12 +296,13 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
     return {"goal": goal_text, "repeat": rep, "goal_picture_state": format_fold_state(goal_true),
             "goal_node": goal_node, "goal_node_state": labels[goal_node], "reason": reason,
             "final_state": final, "success": final == goal_text, "n_actions": len(steps),
-            "steps": steps, "initial_plan": first or {"visual": True, "action": True,
-                                                      "path_states": []},
+            "goal_picture_attempts": attempts, "skipped": False, "steps": steps,
+            "initial_plan": first or _no_plan(final, labels[goal_node], goal_text),
             "image": f"run-{tag}.png"}  # fmt: skip
 
 
-def _summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
+def _summary(all_runs: list[dict[str, Any]]) -> dict[str, Any]:
+    runs = [r for r in all_runs if not r["skipped"]]
     steps = [s for r in runs for s in r["steps"]]
     ef = [s["E_f_pct"] for s in steps if "E_f_pct" in s]
 
@@ -282,6 +311,7 @@ def _summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
 
     return {
         "runs": len(runs),
+        "not_scored": len(all_runs) - len(runs),
         "system_success_pct": pct([r["success"] for r in runs]),
         "transitions_pct": pct([s["correct"] for s in steps]),
         "visual_plans_pct": pct([r["initial_plan"]["visual"] for r in runs]),
@@ -304,6 +334,9 @@ def _table(record: dict[str, Any]) -> str:
             f"{s['visual_plans_pct']:.0f} | {s['action_plans_pct']:.0f} | {s['actions']} | "
             f"{s['E_f_mean_pct']:.1f} ± {s['E_f_std_pct']:.1f} |"
         )
+    skipped = record["total"]["not_scored"]
+    if skipped:
+        lines.append(f"\n{skipped} run(s) not scored: their goal picture missed the goal state.")
     return "\n".join(lines)
 
 
@@ -351,8 +384,8 @@ def fold_job(
 
     if repeats < 1 or max_actions < 1:
         raise ConfigError("--repeats and --max-actions must be at least 1")
-    names = list(GOAL_FOLDS) if goals == "all" else [g.strip() for g in goals.split(",")]
-    names = [format_fold_state(parse_fold_state(g)) for g in names]
+    names = list(GOAL_FOLDS) if goals.strip().lower() == "all" else goals.split(",")
+    names = list(dict.fromkeys(format_fold_state(parse_fold_state(g)) for g in names))
     with torch_threads(threads):
         opened = open_run(run_dir, data_dir=data_dir, device=device, images=False)
         if opened.task != FOLDING_TASK:
