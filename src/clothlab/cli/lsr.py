@@ -137,7 +137,11 @@ def _register_fold(group: argparse._SubParsersAction) -> None:
                    help="most actions per run (8)")  # fmt: skip
     f.add_argument("--fallback", type=int, default=3, metavar="N",
                    help="further-away nodes tried when the nearest are not joined (3)")  # fmt: skip
-    f.add_argument("--seed", type=int, default=0, metavar="N", help="seed of the goal folds (0)")
+    f.add_argument("--seed", type=int, default=0, metavar="N",
+                   help="seed of the goal folds and the execution noise (0)")  # fmt: skip
+    f.add_argument("--no-noise", action="store_true",
+                   help="execute the proposed actions exactly (default: with the data's pick "
+                   "and release noise, 3 and 6 mm std, so repetitions differ)")  # fmt: skip
     f.add_argument("--data", metavar="DIR", help=_DATA_HELP)
     f.add_argument("--device", help=_DEVICE_HELP)
     f.add_argument("--sim-device", default="cpu", help="Warp device of the simulation (cpu)")
@@ -513,6 +517,7 @@ def _run_fold(args: argparse.Namespace) -> int:
         max_actions=args.max_actions,
         fallback=args.fallback,
         seed=args.seed,
+        noise=not args.no_noise,
         data_dir=args.data,
         device=args.device,
         sim_device=args.sim_device,

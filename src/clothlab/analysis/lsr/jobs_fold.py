@@ -273,6 +273,9 @@ def _run_once(ctx, goal_text: str, rep: int, rng, out: Path) -> dict[str, Any]:
         before_area = visible_area_m2(sim.positions(), sim.faces)
         pick = pixel_to_xy(u[0:2], task.view_side_m)
         release = pixel_to_xy(u[2:4], task.view_side_m)
+        if ctx["noise"]:  # the primitive's execution error, as in the data
+            pick = pick + rng.normal(0.0, task.pick_noise_m, 2)
+            release = release + rng.normal(0.0, task.release_noise_m, 2)
         done = sim.execute(pick, release, top_layer(u))
         after_state = format_fold_state(sim.state())
         after_area = visible_area_m2(sim.positions(), sim.faces)
@@ -349,6 +352,7 @@ def fold_job(
     max_actions: int = 8,
     fallback: int = 3,
     seed: int = 0,
+    noise: bool = True,
     data_dir: str | os.PathLike[str] | None = None,
     device: str | None = None,
     sim_device: str = "cpu",
@@ -365,7 +369,10 @@ def fold_job(
         repeats: Runs per goal (Paper B: 5).
         max_actions: Most actions per run.
         fallback: Further-away nodes tried when the nearest are not joined.
-        seed: Seed of the goal pictures' fold noise.
+        seed: Seed of the goal pictures' fold noise and of the execution noise.
+        noise: Execute proposed actions with the data's pick and release noise (3 mm and 6 mm
+            std by default), so repetitions differ; False executes them exactly (and every
+            repetition of a goal then repeats the first, up to its goal picture).
         data_dir: The training dataset, if it moved.
         device: torch device (default: the run's).
         sim_device: Warp device of the simulation.
@@ -401,8 +408,8 @@ def fold_job(
                                          if k.endswith("_rgb")}})  # fmt: skip
         ctx = {"task": task, "render": render_cfg, "roadmap": roadmap, "apn": apn,
                "labels": node_states(roadmap, list(opened.data.pairs)), "run": opened.run,
-               "sim_device": sim_device, "max_actions": max_actions, "fallback": fallback,
-               "write_png": write_png}  # fmt: skip
+               "sim_device": sim_device, "max_actions": max_actions, "noise": noise,
+               "fallback": fallback, "write_png": write_png}  # fmt: skip
         folder = Path(out)
         folder.mkdir(parents=True, exist_ok=True)
         rng = np.random.default_rng(seed)
@@ -425,6 +432,7 @@ def fold_job(
         "task": FOLDING_TASK,
         "repeats": repeats,
         "max_actions": max_actions,
+        "execution_noise": noise,
         "wall_s": time.perf_counter() - t0,
         "per_goal": {g: _summary([r for r in runs if r["goal"] == g]) for g in names},
         "total": _summary(runs),
