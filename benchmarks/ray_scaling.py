@@ -25,14 +25,17 @@ RESULTS = Path(__file__).parent / "results"
 CONFIGS = (("local", 1), ("ray", 1), ("ray", 2))
 
 
-def bench(executor: str, workers: int, reps: int) -> dict:
-    """Collect the quick samples once with ``executor`` × ``workers``; times and rates."""
+def bench(executor: str, workers: int, reps: int, which: tuple = ("quick", ("all",))) -> dict:
+    """Collect the samples once with ``executor`` × ``workers``; times and rates.
+
+    ``which`` is ``(sample set, classes or sample ids)`` (default: what ``--quick`` collects).
+    """
     from clothlab.platform.executors import get_executor
     from clothlab.textile.collect import collect, quick_cfg
     from clothlab.textile.samples import select_samples
 
     cfg = replace(quick_cfg(), reps=reps)
-    samples = select_samples("quick", ["all"])  # what --quick collects
+    samples = select_samples(which[0], list(which[1]))
     t0 = time.perf_counter()
     # Ray: start the local instance here; the collection's executor finds it and reuses it
     with get_executor(executor, workers):
@@ -46,6 +49,8 @@ def bench(executor: str, workers: int, reps: int) -> dict:
         "executor": executor,
         "workers": workers,
         "samples": n,
+        "sample_set": which[0],
+        "which": list(which[1]),
         "reps": reps,
         "startup_s": t1 - t0,
         "run_s": t2 - t1,
@@ -71,13 +76,27 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--reps", type=int, default=2, help="pulls and twists per sample (2)")
     p.add_argument("--out", type=Path, default=RESULTS, help="results folder")
+    p.add_argument(
+        "--set",
+        default="quick",
+        help="sample set (quick: one per class, the "
+        "default; its classes differ up to 20x in cost, which caps 2 workers' gain)",
+    )
+    p.add_argument(
+        "--which",
+        default="all",
+        help="classes or sample ids of the set, "
+        "comma-separated (all); one class gives jobs of equal cost",
+    )
+    p.add_argument("--tag", default="", help="suffix of the results file name")
     a = p.parse_args()
     from clothlab.platform.provenance import provenance
 
-    rows = [bench(e, w, a.reps) for e, w in CONFIGS]
+    which = (a.set, tuple(a.which.split(",")))
+    rows = [bench(e, w, a.reps, which) for e, w in CONFIGS]
     gains = speedups(rows)
     a.out.mkdir(parents=True, exist_ok=True)
-    path = a.out / f"ray_scaling-{socket.gethostname()}.json"
+    path = a.out / f"ray_scaling-{socket.gethostname()}{a.tag}.json"
     path.write_text(json.dumps({"benchmark": "ray_scaling", "rows": rows, "speedups": gains,
                                 "provenance": provenance()}, indent=2) + "\n")  # fmt: skip
     print(f"{'executor':<10} {'workers':>7} {'startup':>9} {'run':>9} {'samples/s':>10} "
