@@ -71,7 +71,7 @@ def run(seconds: float) -> dict:
     passes: list = []
     t0 = time.perf_counter()
     _wrap(counts, passes, t0 + seconds)
-    cfg = RunCfg("towel", "pg2", "towel-small", "towel-fold", trials=1, preset="coarse")
+    cfg = RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
     with tempfile.TemporaryDirectory() as tmp, contextlib.suppress(_Budget):
         run_subtask(cfg, Path(tmp) / "run")
     wall = time.perf_counter() - t0
