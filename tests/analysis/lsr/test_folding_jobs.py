@@ -76,7 +76,7 @@ def test_fold_writes_scores_from_the_true_state(root, capsys):
         assert step["correct"] == (step["after"] == step["planned_state"] != step["before"])
         assert step["area_ratio"] > 0
     t = rec["total"]
-    assert t["runs"] == 1 and t["system_success_pct"] in (0.0, 100.0)
+    assert t["runs"] == 1 and t["system_success_pct"] == 100.0 * run["success"]
     assert (out / run["image"]).is_file() and (out / "goal-TL-0.png").is_file()
     assert "system success" in (out / "fold.md").read_text()
     assert "system success" in capsys.readouterr().out
@@ -90,9 +90,9 @@ def test_node_labels_are_the_members_majority(root):
     pairs = list(open_run(root / "run").data.pairs)
     labels = node_states(roadmap, pairs)
     assert len(labels) == roadmap.n_nodes
+    point_states = [p.s1 for p in pairs] + [p.s2 for p in pairs]  # point i: z1 of pair i, N+i: z2
     for v, label in enumerate(labels):
-        n = len(pairs)
-        seen = [pairs[i % n].s1 if i < n else pairs[i % n].s2 for i in roadmap.members(v)]
+        seen = [point_states[i] for i in roadmap.members(v)]
         assert seen.count(label) == max(seen.count(s) for s in set(seen))
 
 

@@ -155,12 +155,8 @@ class FoldAction:
 
 def all_fold_states() -> list[frozenset]:
     """The 16 states, flat first, in a fixed order."""
-    out = []
-    for mask in range(16):
-        out.append(frozenset(c for i, c in enumerate(CORNERS) if mask >> i & 1))
-    return sorted(
-        out, key=lambda s: (len(s), [CORNERS.index(c) for c in sorted(s, key=CORNERS.index)])
-    )
+    masks = sorted(range(16), key=lambda m: (m.bit_count(), [i for i in range(4) if m >> i & 1]))
+    return [frozenset(c for i, c in enumerate(CORNERS) if m >> i & 1) for m in masks]
 
 
 def format_fold_state(state: frozenset | None) -> str:

@@ -403,9 +403,8 @@ def fold_job(
         roadmap, apn = load_built(run_dir, device=device)
         meta = opened.data.manifest["meta"]["cfg"]
         task = FoldTaskCfg(**meta["task"])
-        render_cfg = FoldRenderCfg(**{**meta["render"], "image_size": opened.image_size,
-                                      **{k: tuple(v) for k, v in meta["render"].items()
-                                         if k.endswith("_rgb")}})  # fmt: skip
+        stored = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["render"].items()}
+        render_cfg = FoldRenderCfg(**{**stored, "image_size": opened.image_size})
         ctx = {"task": task, "render": render_cfg, "roadmap": roadmap, "apn": apn,
                "labels": node_states(roadmap, list(opened.data.pairs)), "run": opened.run,
                "sim_device": sim_device, "max_actions": max_actions, "noise": noise,
