@@ -273,9 +273,9 @@ def _register_build(group: argparse._SubParsersAction) -> None:
     b.add_argument(
         "--apn-epochs",
         type=int,
-        default=500,
         metavar="N",
-        help="APN training epochs (default 500, Paper B)",
+        help="APN training epochs (default: the task's; 500 as in Paper B for stacking, 2000 for "
+        "folding, whose picks 500 epochs left millimetres off the corners)",
     )
     b.add_argument("--seed", type=int, default=0, metavar="N", help="APN seed (default 0)")
     b.add_argument("--data", metavar="DIR", help=_DATA_HELP)

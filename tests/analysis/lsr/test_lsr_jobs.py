@@ -6,10 +6,12 @@ import numpy as np
 import pytest
 
 from clothlab.analysis.lsr.jobs import (
+    TASK_DEFAULTS,
     dataset_stacking_job,
     format_state,
     parse_state,
     render_job,
+    task_defaults,
     train_job,
 )
 from clothlab.analysis.lsr.jobs_build import build_job
@@ -142,3 +144,11 @@ def test_strip_draws_the_stacking_action():
     red = (strip[..., 0] > 180) & (strip[..., 1] < 80) & (strip[..., 2] < 80)
     assert strip.shape[1] == 2 * 128 + 3 * 8 and red[:, : 8 + 128].sum() > 50
     assert red[:, 8 + 128 :].sum() == 0
+
+
+def test_task_defaults_train_the_folding_apn_longer_than_paper_b_stacking():
+    for task, defaults in TASK_DEFAULTS.items():
+        assert set(defaults) == {"c_max", "tau_range", "directed", "apn_epochs"}, task
+    assert task_defaults("stacking-normal")["apn_epochs"] == 500  # Paper B
+    assert task_defaults("folding-towel-corners")["apn_epochs"] == 2000  # measured, docs/lsr.md
+    assert task_defaults("something-else")["apn_epochs"] == 500

@@ -40,12 +40,15 @@ __all__ = [
 ]
 
 TASK_DEFAULTS: dict[str, dict[str, Any]] = {
-    "stacking-normal": {"c_max": 1, "tau_range": (0.0, 3.0), "directed": False},
-    "stacking-hard": {"c_max": 20, "tau_range": (0.0, 3.0), "directed": False},
-    "folding": {"c_max": 5, "tau_range": (0.0, 3.5), "directed": True},
+    "stacking-normal": {"c_max": 1, "tau_range": (0.0, 3.0), "directed": False, "apn_epochs": 500},
+    "stacking-hard": {"c_max": 20, "tau_range": (0.0, 3.0), "directed": False, "apn_epochs": 500},
+    "folding": {"c_max": 5, "tau_range": (0.0, 3.5), "directed": True, "apn_epochs": 2000},
 }
-"""Paper B's τ search settings per task; stacking moves are reversible, so undirected."""
-_OTHER_TASK = {"c_max": 1, "tau_range": (0.0, 3.0), "directed": True}
+"""Paper B's τ search settings per task; stacking moves are reversible, so undirected. APN
+epochs: Paper B's 500, except for the simulated folding task, where 500 left the APN's pick
+points up to 9.6 mm inside the corners and 6 of 25 noisy ``lsr fold`` runs failed on bunched
+folds; trained 2000 epochs (53 s on this CPU) all 25 succeeded (docs/lsr.md, "Measured")."""
+_OTHER_TASK = {"c_max": 1, "tau_range": (0.0, 3.0), "directed": True, "apn_epochs": 500}
 
 
 @dataclass(frozen=True)
@@ -61,7 +64,7 @@ class LsrSummary:
 
 
 def task_defaults(task: str | None) -> dict[str, Any]:
-    """c_max, τ range and edge direction for a dataset's ``task`` (Paper B's settings)."""
+    """c_max, τ range, edge direction and APN epochs for a dataset's ``task``."""
     if task and task.startswith("folding"):
         return TASK_DEFAULTS["folding"]
     return TASK_DEFAULTS.get(task or "", _OTHER_TASK)

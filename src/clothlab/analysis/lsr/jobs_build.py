@@ -53,7 +53,7 @@ def build_job(
     tau_range: tuple[float, float] | None = None,
     directed: bool | None = None,
     strategy: str = "scan+brent",
-    apn_epochs: int = 500,
+    apn_epochs: int | None = None,
     data_dir: str | os.PathLike[str] | None = None,
     device: str | None = None,
     seed: int = 0,
@@ -69,7 +69,8 @@ def build_job(
         tau_range: Search interval (default: the task's, [0, 3]; folding [0, 3.5]).
         directed: Directed edges (default: undirected for the reversible stacking tasks).
         strategy: τ search strategy (``scan+brent``, ``brent``, ``exhaustive``).
-        apn_epochs: APN training epochs (Paper B: 500).
+        apn_epochs: APN training epochs (default: the task's — Paper B's 500 for stacking,
+            2000 for folding).
         data_dir: The training dataset if it moved since training.
         threads: torch CPU threads (0: torch's setting).
         device: torch device (default: the run's).
@@ -91,6 +92,7 @@ def build_job(
         t0 = time.perf_counter()
         opened = open_run(run_dir, data_dir=data_dir, device=device, images=True)
         defaults = task_defaults(opened.task)
+        epochs = defaults["apn_epochs"] if apn_epochs is None else apn_epochs
         lo, hi = tau_range or defaults["tau_range"]
         search = TauSearchCfg(
             lower=float(lo),
@@ -113,7 +115,7 @@ def build_job(
             None if logvar is None else logvar[idx[:, 0]],
             None if logvar is None else logvar[idx[:, 1]],
             action=arrays["a"],
-            cfg=ApnCfg(epochs=apn_epochs, seed=seed, device=apn_dev),
+            cfg=ApnCfg(epochs=epochs, seed=seed, device=apn_dev),
         )
         t_apn = time.perf_counter()
         out = Path(run_dir)
@@ -132,7 +134,7 @@ def build_job(
             "n_edges": roadmap.n_edges,
             "n_components": roadmap.n_components,
             "apn": {
-                "epochs": apn_epochs,
+                "epochs": epochs,
                 "hidden": list(apn.cfg.hidden),
                 "n_action_pairs": int(arrays["a"].sum()),
                 "final_loss": apn.history[-1] if apn.history else None,
