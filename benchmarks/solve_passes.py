@@ -9,7 +9,14 @@ solver's inner methods wrapped, and counts:
   step, refactored because the damping changed, or made the first one;
 - the wall time of the passes.
 
-Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--out FILE]``. Writes
+With ``--precision float64`` the trial's solver takes the float64 path (exact Hessians,
+Levenberg–Marquardt on the potential energy) instead of the default float32 one. With
+``--trace FILE`` every solve is appended to a JSON-lines file as it finishes: the simulated time,
+its wall time, whether it converged, its friction passes and Newton steps, and the balance error
+against the weight — so a slow phase shows while the run goes on.
+
+Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--precision float32|float64]
+[--trace FILE] [--out FILE]``. Writes
 ``benchmarks/results/solve_passes-<host>.json`` and prints the counts. The trial is stopped when
 the budget is spent (its output folder is temporary), so compare runs of the same budget.
 """
@@ -19,6 +26,7 @@ from __future__ import annotations
 import argparse
 import collections
 import contextlib
+import dataclasses
 import json
 import socket
 import tempfile
@@ -34,15 +42,19 @@ class _Budget(Exception):
     """Raised inside the trial when the wall-time budget is spent."""
 
 
-def _wrap(counts: collections.Counter, passes: list, deadline: float) -> None:
+def _wrap(
+    counts: collections.Counter, passes: list, deadline: float, precision: str, trace
+) -> None:
     from clothlab.platform import equilibrium as eq
+    from clothlab.robots import episode
 
-    step, conv = eq.EquilibriumSolver._newton_step, eq.EquilibriumSolver._converge_residual
+    step, conv = eq.EquilibriumSolver._newton_step, eq.EquilibriumSolver._converge
+    solve, cfg_for = eq.EquilibriumSolver.solve, episode.equilibrium_cfg_for
 
     def newton_step(self, x, r, free, refactor, damping, radius):
         if self._lu is None:
             counts["step_first_factorisation"] += 1
-        elif refactor:
+        elif refactor:  # float32 path only
             counts["step_refactor_after_rejection"] += 1
         elif self._lu_damping != damping:
             counts["step_refactor_damping_changed"] += 1
@@ -59,27 +71,57 @@ def _wrap(counts: collections.Counter, passes: list, deadline: float) -> None:
         passes.append((out[2], time.perf_counter() - t0, capped))
         return out
 
+    def traced_solve(self, held, *args, **kwargs):
+        n0, t0 = len(passes), time.perf_counter()
+        result = solve(self, held, *args, **kwargs)
+        if trace is not None:
+            row = {
+                "t_sim_s": round(self.world.time_s, 4),
+                "wall_s": round(time.perf_counter() - t0, 4),
+                "converged": bool(result.converged),
+                "passes": len(passes) - n0,
+                "steps": int(sum(p[0] for p in passes[n0:])),
+                "balance_over_weight": result.balance_error_N / result.weight_N,
+                "groups": sorted(result.forces_N),
+                "support": len(self._groups_now.get("support", ())),
+            }
+            trace.write(json.dumps(row) + "\n")
+            trace.flush()
+        return result
+
+    def cfg_with_precision(world):
+        return dataclasses.replace(cfg_for(world), precision=precision)
+
     eq.EquilibriumSolver._newton_step = newton_step
-    eq.EquilibriumSolver._converge_residual = converge
+    eq.EquilibriumSolver._converge = converge
+    eq.EquilibriumSolver.solve = traced_solve
+    episode.equilibrium_cfg_for = cfg_with_precision
 
 
-def run(seconds: float) -> dict:
+def run(seconds: float, precision: str = "float32", trace: Path | None = None) -> dict:
     """Run the trial for ``seconds`` of wall time and return the counts."""
     from clothlab.protocols.runner import RunCfg, run_subtask
 
     counts: collections.Counter = collections.Counter()
     passes: list = []
     t0 = time.perf_counter()
-    _wrap(counts, passes, t0 + seconds)
     cfg = RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
-    with tempfile.TemporaryDirectory() as tmp, contextlib.suppress(_Budget):
-        run_subtask(cfg, Path(tmp) / "run")
+    finished = False
+    with contextlib.ExitStack() as stack:
+        out = stack.enter_context(trace.open("w")) if trace else None
+        _wrap(counts, passes, t0 + seconds, precision, out)
+        tmp = stack.enter_context(tempfile.TemporaryDirectory())
+        with contextlib.suppress(_Budget):
+            run_subtask(cfg, Path(tmp) / "run")
+            finished = True
     wall = time.perf_counter() - t0
     its = np.array([p[0] for p in passes]) if passes else np.zeros(0)
     times = np.array([p[1] for p in passes]) if passes else np.zeros(0)
     capped = sum(p[2] for p in passes)
     return {
         "benchmark": "solve_passes",
+        "precision": precision,
+        "trial_finished": finished,
         "wall_s": wall,
         "passes": len(passes),
         "passes_at_cap": int(capped),
@@ -95,11 +137,14 @@ def main() -> None:
     """Parse, run, write the JSON, print."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=150.0, help="wall-time budget (150)")
+    ap.add_argument("--precision", choices=("float32", "float64"), default="float32",
+                    help="the equilibrium solver's path (float32, the default)")  # fmt: skip
+    ap.add_argument("--trace", type=Path, help="JSON-lines file of every solve, as it finishes")
     ap.add_argument("--out", type=Path, help="results file")
     a = ap.parse_args()
     from clothlab.platform.provenance import provenance
 
-    row = run(a.seconds) | {"provenance": provenance()}
+    row = run(a.seconds, a.precision, a.trace) | {"provenance": provenance()}
     out = a.out or RESULTS / f"solve_passes-{socket.gethostname()}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(row, indent=2) + "\n")

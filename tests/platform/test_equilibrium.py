@@ -1,5 +1,7 @@
 """Converged hold forces: a held weight and equal and opposite tension (physical truths)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -30,6 +32,26 @@ def test_towel_hung_by_two_corners_each_corner_carries_half_its_weight(hung_towe
     assert fl[2] == pytest.approx(fr[2], rel=0.02)  # symmetric hold, symmetric share
     assert fl[0] + fr[0] == pytest.approx(0.0, abs=0.01 * weight)  # horizontal pulls cancel
     assert eq.displacement_max_m < 0.01  # the equilibrium is near the simulated state
+
+
+def test_an_equilibrium_far_from_the_simulated_cloth_is_not_a_reading(hung_towel):
+    """The towel's free vertices start 15 cm off to the side: the solve swings them back to the
+    hang, a balance that closes, but 15 cm from the positions it was asked about."""
+    w = hung_towel.world
+    left, right = hung_towel.held
+    held = {"left": [left], "right": [right]}
+    moved = w.positions()
+    free = np.setdiff1d(np.arange(w.particle_count), [left, right])
+    moved[free, 1] += 0.15
+    cfg = EquilibriumCfg(iterations=200, precision="float64")  # robust from afar
+    loose = EquilibriumSolver(w, dataclasses.replace(cfg, max_displacement_m=None))
+    eq = loose.solve(held, positions=moved, support=False)
+    assert eq.converged and eq.displacement_max_m > 0.10  # the hang, found from afar
+    guarded = EquilibriumSolver(w, cfg).solve(held, positions=moved, support=False)
+    assert guarded.balance_error_N <= 0.01 * guarded.weight_N  # closed, yet no reading
+    assert not guarded.converged
+    near = EquilibriumSolver(w).solve(held, support=False)  # from the simulated state itself
+    assert near.converged and near.displacement_max_m < 0.01
 
 
 def test_raw_element_forces_of_the_vbd_state_are_not_a_sensor(hung_towel):
@@ -77,3 +99,41 @@ def test_stretched_strip_reads_equal_and_opposite_tension_growing_with_stretch(s
     mu, lam = mat.stretch_stiffness_n_m, mat.area_stiffness_n_m
     young_2d = mu * (3 * lam + 2 * mu) / (lam + mu)
     assert fa[0] == pytest.approx(young_2d * 0.17 * stretch_m / 0.40, rel=0.10)
+
+
+def test_symmetric_factorisation_solves_an_indefinite_stiffness_like_the_default_lu():
+    """The solver's LU (symmetric mode, diagonal pivots) on a buckled, undamped cloth stiffness."""
+    from scipy import sparse
+    from scipy.sparse.linalg import splu
+
+    from clothlab.platform.elastic64 import Elastic64
+    from clothlab.platform.equilibrium import _factor
+
+    world, _ = _strip_world(0.0)
+    x = world.positions() + np.random.default_rng(1).normal(0.0, 2e-3, (world.particle_count, 3))
+    hess = -Elastic64(world.model, world.particle_count).stiffness(x)[3:, 3:]  # vertex 0 held
+    assert np.linalg.eigvalsh(hess.toarray()).min() < 0.0  # indefinite: pivots matter
+    g = np.random.default_rng(2).normal(size=hess.shape[0])
+    d = _factor(hess).solve(g)
+    assert np.linalg.norm(hess @ d - g) < 1e-9 * np.linalg.norm(g)
+    assert np.allclose(d, splu(hess.tocsc()).solve(g), rtol=1e-6, atol=1e-9 * np.abs(d).max())
+    with pytest.raises(RuntimeError):
+        _factor(sparse.csc_matrix(np.array([[1.0, 1.0], [1.0, 1.0]])))
+
+
+def test_a_reused_factorisation_is_refreshed_when_the_free_set_changed(hung_towel):
+    """A warm solve may find its free set changed since the last factorisation (contacts let go
+    in the last pass): the step must be the fresh one, not a crash or a stale matrix's."""
+    w = hung_towel.world
+    solver = EquilibriumSolver(w)
+    x = w.positions()
+    r = solver.elastic_forces(x) + solver._weight
+    n3 = 3 * w.particle_count
+    first, second = np.ones(n3, bool), np.ones(n3, bool)
+    first[:3] = False  # vertex 0 held
+    second[:6] = False  # vertices 0 and 1 held
+    damping = solver.cfg.proximal_rate_per_s**2
+    solver._newton_step(x, r, first, True, damping, 0.01)
+    reused = solver._newton_step(x, r, second, False, damping, 0.01)  # asks to reuse
+    fresh = EquilibriumSolver(w)._newton_step(x, r, second, True, damping, 0.01)
+    assert np.allclose(reused, fresh, atol=1e-12)

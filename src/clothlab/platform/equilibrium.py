@@ -122,6 +122,14 @@ class EquilibriumCfg:
     of opposite sign pass unseen (measured: a twisted strip with both balances closed had
     0.37 N left on single vertices); this test bounds the error of the readings themselves,
     and lets a solve stop where only soft modes that load no grip are still settling."""
+    max_displacement_m: float | None = 0.10
+    """A solve whose equilibrium lies further than this from the simulated positions (the
+    largest coordinate change of any vertex, as ``Equilibrium.displacement_max_m``) is not
+    converged: it is the balance of another configuration, not a
+    reading of the simulated one [m]. Measured on the coarse big towel's lift, carry and
+    lay-down: converged solves lay a median 26 mm (float32) and 48 mm (float64) away, and one
+    float64 solve 23 cm away read 47 N where its neighbours read 1.5 N (docs/forces.md). None:
+    no limit."""
     stall_iterations: int = 16
     """Stop when this many iterations in a row have not lowered the residual norm by 1 % below
     its best [-]: the float32 floor was reached and more iterations only cost time (measured on
@@ -139,6 +147,8 @@ class EquilibriumCfg:
         require_range("reject damping", self.reject_damping, 1.0, 1e6)
         require_range("reject shrink", self.reject_shrink, 1e-3, 1.0)
         require_positive("support distance", self.support_distance_m)
+        if self.max_displacement_m is not None:
+            require_positive("max displacement", self.max_displacement_m, "m")
         if self.precision not in ("float32", "float64"):
             raise ConfigError(
                 f"equilibrium precision must be 'float32' or 'float64', got {self.precision!r}"
@@ -183,6 +193,29 @@ def _descends(d: np.ndarray | None, g: np.ndarray) -> bool:
     return d is not None and bool(np.all(np.isfinite(d))) and float(g @ d) > 0.0
 
 
+def _factor(matrix):
+    """Sparse LU factorisation of a symmetric matrix (a stiffness, damped or not).
+
+    SuperLU in its symmetric mode: a minimum-degree ordering of ``A + Aᵀ`` and pivots taken
+    from the diagonal unless one is below 1 % of its column's largest entry. Measured on the
+    969 free degrees of freedom of a big towel (coarse): 4.4 ms and 30 % less fill, against
+    7.8 ms for the default column ordering with partial pivoting, residuals ~1e-13 both. Falls
+    back to the default where the symmetric mode finds a matrix singular.
+
+    Raises:
+        RuntimeError: The matrix is singular.
+    """
+    from scipy.sparse.linalg import splu
+
+    a = matrix.tocsc()
+    try:
+        return splu(
+            a, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.01, options={"SymmetricMode": True}
+        )
+    except RuntimeError:
+        return splu(a)
+
+
 def _norm(r: np.ndarray, fixed: np.ndarray) -> float:
     """Euclidean norm of the residual forces on the free degrees of freedom [N]."""
     return float(np.linalg.norm(np.where(fixed, 0.0, r)))
@@ -217,6 +250,7 @@ class EquilibriumSolver:
         self._last = None  # (fixed mask, equilibrium, simulated positions, converged) of the last
         self._lu = None
         self._lu_damping = None
+        self._lu_free = None  # the free degrees of freedom the factorisation was made for
         self._groups_now: dict[str, np.ndarray] = {}
         self._settled_last = True  # the reaction test of the last float64 iteration
 
@@ -349,6 +383,9 @@ class EquilibriumSolver:
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
         converged = self._closed(balance, x, r, fixed, self._settled_last)
+        limit = self.cfg.max_displacement_m
+        if limit is not None and float(np.abs(x - x_sim).max(initial=0.0)) > limit:
+            converged = False  # the balance of another configuration, not of the simulated one
         self._last = (fixed.copy(), x, x_sim, converged)
         eq = self._result(x, x_sim, r, friction, groups, fixed, balance, self._weight_N, it)
         return eq if eq.converged == converged else dataclasses.replace(eq, converged=converged)
@@ -390,7 +427,6 @@ class EquilibriumSolver:
         a full step lowers it. Near a regular minimum this is Newton's method: quadratic.
         """
         from scipy import sparse
-        from scipy.sparse.linalg import splu
 
         free = ~fixed.ravel()
         r = self.elastic_forces(x) + external
@@ -402,8 +438,11 @@ class EquilibriumSolver:
             hess = -stiff[free][:, free]
             g = r.ravel()[free]  # −∇Π
             d = None
-            with contextlib.suppress(RuntimeError):  # singular: no Newton step
-                d = splu(hess.tocsc()).solve(g)  # the full Newton step
+            # the full Newton step: tried when the damping has decayed to zero, and needed by
+            # the reaction test (a damped iteration would factorise it only to discard it)
+            if lam <= 1e-9 or self.cfg.reaction_tolerance_n is not None:
+                with contextlib.suppress(RuntimeError):  # singular: no Newton step
+                    d = _factor(hess).solve(g)
             self._settled_last = self._settled(x, stiff, free, d, g)
             if it == self.cfg.iterations or self._closed(balance, x, r, fixed, self._settled_last):
                 break
@@ -416,7 +455,7 @@ class EquilibriumSolver:
                 d, lam = None, max(lam, 1e-8)
                 for _ in range(40):
                     with contextlib.suppress(RuntimeError):  # singular
-                        d = splu((hess + lam * scale * eye).tocsc()).solve(g)
+                        d = _factor(hess + lam * scale * eye).solve(g)
                     if _descends(d, g):
                         break
                     d, lam = None, 4.0 * lam
@@ -551,12 +590,16 @@ class EquilibriumSolver:
         radius: float,
     ) -> np.ndarray:  # fmt: skip
         from scipy import sparse
-        from scipy.sparse.linalg import splu
 
-        if refactor or self._lu is None or self._lu_damping != damping:
+        # a warm solve reuses the last factorisation only for the very same free set: the last
+        # solve's final pass may have let go of contacts or freed sliding supports after its
+        # last factorisation (measured: a dressing trial crashed on a size mismatch there)
+        stale = self._lu_free is None or not np.array_equal(self._lu_free, free)
+        if refactor or stale or self._lu is None or self._lu_damping != damping:
             jac = self.stiffness(x)[free][:, free]
             mass = np.repeat(self.world.masses, 3)[free] * damping
-            self._lu, self._lu_damping = splu((-jac + sparse.diags(mass)).tocsc()), damping
+            self._lu, self._lu_damping = _factor(-jac + sparse.diags(mass)), damping
+            self._lu_free = free.copy()
         delta = self._lu.solve(r.ravel()[free])
         biggest = np.abs(delta).max(initial=0.0)
         if biggest > radius:
