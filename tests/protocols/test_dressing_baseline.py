@@ -51,6 +51,16 @@ def test_the_free_halves_of_the_head_are_read_from_the_picture():
     assert front == pytest.approx(0.5, abs=0.03) and back == pytest.approx(0.5, abs=0.03)
 
 
+def test_centring_moves_the_opening_towards_the_covered_half():
+    """Seen through the opening, the head's +y half is free: the opening lies towards +y, so it
+    must move to -y, towards the half the cloth still covers (the picture convention above)."""
+    from clothlab.protocols.baselines.dressing import centring_move
+
+    assert centring_move(0.0, 0.6, 0.03) == pytest.approx(-0.018)  # +y half free: go to -y
+    assert centring_move(0.5, 0.1, 0.03) == pytest.approx(0.012)  # -y half free: go to +y
+    assert centring_move(0.3, 0.3, 0.03) == 0.0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("head", ["sh", "bh"])
 def test_one_pg2_trial_per_head_runs_end_to_end(head, tmp_path, capsys):

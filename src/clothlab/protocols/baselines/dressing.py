@@ -55,6 +55,23 @@ FINGER_HALF_WIDTH_M = 0.012
 _Z = np.array([0.0, 0.0, 1.0])
 
 
+def centring_move(left: float, right: float, gain_m: float) -> float:
+    """The team's move along y in one centring step: towards the half with less free area [m].
+
+    Args:
+        left: Free fraction of the head circle's half at −y (``head_free_halves``' first).
+        right: Free fraction of the half at +y.
+        gain_m: Move per unit of free-fraction difference [m].
+
+    With the head seen through the neck opening, the freer half is where the opening already
+    is; the opening must move towards the covered half to centre on the head. The loop used to
+    move towards the freer half: measured on the coarse [sh] pg2 trial, it drove the team 3 cm
+    to +y, into its clip, in six steps while the −y half's free fraction fell from 0.19 to 0
+    (docs/dressing.md).
+    """
+    return gain_m * (left - right)
+
+
 class StrategyDressing(Strategy):
     """The Task 3 baseline (see the module docstring)."""
 
@@ -229,9 +246,9 @@ class StrategyDressing(Strategy):
             if min(left, right) >= self.free_fraction:
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
-            shift = self.centre_gain_m * (left - right)  # towards the half with less free area
             wiggle = rng.normal(0.0, self.wiggle_m, 2)
-            centre[1] = np.clip(centre[1] - shift + wiggle[0], hy - 0.03, hy + 0.03)
+            move = centring_move(left, right, self.centre_gain_m)
+            centre[1] = np.clip(centre[1] + move + wiggle[0], hy - 0.03, hy + 0.03)
             centre[2] = max(centre[2] - self.step_down_m + wiggle[1], floor)
             yaw = float(np.clip(yaw + rng.normal(0.0, self.wiggle_yaw_rad), -0.2, 0.2))
             opening -= self.stretch_step * shirt.neck_width_m
