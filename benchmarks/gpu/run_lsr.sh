@@ -3,15 +3,19 @@ export PYTHONPATH=$PWD/.gpu/site:$PWD/src PYTHONUNBUFFERED=1
 EP=${EP:-200}
 mkdir -p $OUT/runs
 nvidia-smi --query-gpu=name --format=csv,noheader
-run() { timeout 360 python3 -m clothlab.cli.main lsr train "$1" --epochs $EP --device cuda --threads 4 --quiet $3 --out $OUT/runs/$2 > /tmp/$2.log 2>&1; echo "$2 exit $?" >> /tmp/$2.log; }
+T=${T:-360}  # seconds per run
+run() { timeout $T python3 -m clothlab.cli.main lsr train "$1" --epochs $EP --device cuda --threads 4 --quiet $3 --out $OUT/runs/$2 > /tmp/$2.log 2>&1; echo "$2 exit $?" >> /tmp/$2.log; }
 start=$(date +%s)
 run .gpu/stack64 normal "" &
 run .gpu/stackhard64 hard "" &
 run .gpu/stack64 noaction --no-action-term &
 # the simulated folding set, if carried (prepare.sh copies data/lsr-fold/data there), EPF epochs
-[ -d .gpu/fold64 ] && EP=${EPF:-500} run .gpu/fold64 folding "--latent 16" &
+[ -d .gpu/fold64 ] && [ -z "$NOFOLD" ] && EP=${EPF:-500} run .gpu/fold64 folding "--latent 16" &
 wait
 echo "wall $(( $(date +%s) - start )) s"
 for d in $OUT/runs/*/; do [ -f $d/model.pt ] && rm -f $d/last.pt; ls -la $d; done
-for n in normal hard noaction folding; do [ -f /tmp/$n.log ] || continue; echo "== $n"; tail -5 /tmp/$n.log; done > $OUT/train.log
-cat $OUT/train.log
+for n in normal hard noaction folding; do [ -f /tmp/$n.log ] || continue; echo "== $n"; tail -5 /tmp/$n.log; done > $OUT/runs/train.log
+cat $OUT/runs/train.log
+# one file per run (the device returns at most 8 files, each under ~16 MB)
+for d in $OUT/runs/*/; do n=$(basename $d); cp $OUT/runs/train.log $d/; tar -C $OUT/runs -cf $OUT/$n.tar $n; done
+rm -rf $OUT/runs
