@@ -103,3 +103,21 @@ def test_a_restart_backs_straight_up_before_moving_sideways():
     z = tcps[:, 0, 2]
     assert np.all(np.diff(z) > 0) and z[-1] == pytest.approx(z[0] + 0.08)
     assert s._commanded[0][2] == pytest.approx(1.0)
+
+
+def test_the_descent_keeps_the_centred_position_not_the_heads():
+    from types import SimpleNamespace
+
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    s.wiggle_m = 0.0
+    centres = []
+    s._go = lambda trial, centre, opening, yaw: centres.append(np.array(centre, dtype=float))
+    s._too_strong = lambda trial: False
+    s._lowest = lambda head, table_z, centre_xy, opening: 0.90
+    centred = np.array([0.01, -0.0587, 1.0])  # where the centring found the opening
+    done = s._descend(SimpleNamespace(), None, 0.73, centred, 0.15, np.random.default_rng(0))
+    assert done and len(centres) == 5  # 1.00 → 0.90 m in 2 cm steps
+    np.testing.assert_allclose(np.array(centres)[:, :2], np.tile(centred[:2], (5, 1)))
+    assert centres[-1][2] == pytest.approx(0.90)

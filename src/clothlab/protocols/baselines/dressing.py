@@ -259,7 +259,20 @@ class StrategyDressing(Strategy):
         else:
             trial.episode.event("dressing_restart", reason="time")
             return False
-        centre[:2] = (hx, hy)  # 4. down past the head, wiggling
+        return self._descend(trial, head, table_z, centre, wide, rng)  # 4. down past the head
+
+    def _descend(self, trial: TrialRun, head, table_z: float, centre, wide: float, rng) -> bool:
+        """Down past the head from where the centring left the team, wiggling; True if done.
+
+        The team keeps the centred xy: the opening sits over the head there, not where the
+        head's own centre is (the collar hangs off-centre between the neck points, the front
+        drop being deeper than the back's). The descent used to jump back to the head's xy,
+        undoing the centring (measured: the [sh] pg2 trial found the opening with the team
+        0.9 cm off the head's centre, then went down from the head's centre; the shirt ended
+        beside the head).
+        """
+        centre = np.array(centre, dtype=float)
+        floor = self._lowest(head, table_z, centre[:2], wide)
         while centre[2] > floor + 1e-6:
             if self._too_strong(trial):
                 trial.episode.event("dressing_restart", reason="force")
