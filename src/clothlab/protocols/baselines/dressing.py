@@ -67,7 +67,9 @@ def centring_move(left: float, right: float, gain_m: float) -> float:
     is; the opening must move towards the covered half to centre on the head. The loop used to
     move towards the freer half: measured on the coarse [sh] pg2 trial, it drove the team 3 cm
     to +y, into its clip, in six steps while the −y half's free fraction fell from 0.19 to 0
-    (docs/dressing.md).
+    (docs/dressing.md). Where the shirt's panel rather than the opening covers the head, this
+    direction is wrong in turn (measured on the big head: docs/dressing.md); which case holds is
+    not read from the picture yet.
     """
     return gain_m * (left - right)
 
