@@ -13,12 +13,16 @@ With ``--precision float64`` the trial's solver takes the float64 path (exact He
 Levenberg–Marquardt on the potential energy) instead of the default float32 one. With
 ``--trace FILE`` every solve is appended to a JSON-lines file as it finishes: the simulated time,
 its wall time, whether it converged, its friction passes and Newton steps, and the balance error
-against the weight — so a slow phase shows while the run goes on.
+against the weight, and how far the equilibrium lies from the simulated cloth — so a slow phase
+shows while the run goes on. ``--solve-rate`` sets the episode's solve rate (default 100 Hz);
+``--keep DIR`` keeps the trial's output (score sheet, recording), for a budget long enough to
+finish it.
 
 Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--precision float32|float64]
-[--trace FILE] [--out FILE]``. Writes
+[--solve-rate HZ] [--trace FILE] [--keep DIR] [--out FILE]``. Writes
 ``benchmarks/results/solve_passes-<host>.json`` and prints the counts. The trial is stopped when
-the budget is spent (its output folder is temporary), so compare runs of the same budget.
+the budget is spent (its output folder is temporary unless kept), so compare runs of the same
+budget.
 """
 
 from __future__ import annotations
@@ -42,18 +46,29 @@ class _Budget(Exception):
     """Raised inside the trial when the wall-time budget is spent."""
 
 
+def profiled_trial():
+    """The trial the solver benchmarks run: the coarse big towel from pg2, the fold baseline."""
+    from clothlab.protocols.runner import RunCfg
+
+    return RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
+
+
 def _wrap(
-    counts: collections.Counter, passes: list, deadline: float, precision: str, trace
-) -> None:
+    counts: collections.Counter, passes: list, deadline: float, precision: str, trace,
+    solve_rate_hz: float,
+) -> None:  # fmt: skip
     from clothlab.platform import equilibrium as eq
     from clothlab.robots import episode
 
     step, conv = eq.EquilibriumSolver._newton_step, eq.EquilibriumSolver._converge
     solve, cfg_for = eq.EquilibriumSolver.solve, episode.equilibrium_cfg_for
+    init = episode.Episode.__init__
 
     def newton_step(self, x, r, free, refactor, damping, radius):
         if self._lu is None:
             counts["step_first_factorisation"] += 1
+        elif not np.array_equal(self._lu_free, free):
+            counts["step_refactor_free_set_changed"] += 1
         elif refactor:  # float32 path only
             counts["step_refactor_after_rejection"] += 1
         elif self._lu_damping != damping:
@@ -84,6 +99,7 @@ def _wrap(
                 "balance_over_weight": result.balance_error_N / result.weight_N,
                 "groups": sorted(result.forces_N),
                 "support": len(self._groups_now.get("support", ())),
+                "displacement_m": result.displacement_max_m,
             }
             trace.write(json.dumps(row) + "\n")
             trace.flush()
@@ -92,27 +108,36 @@ def _wrap(
     def cfg_with_precision(world):
         return dataclasses.replace(cfg_for(world), precision=precision)
 
+    def init_at_rate(self, *args, **kwargs):
+        init(self, *args, **(kwargs | {"solve_rate_hz": solve_rate_hz}))
+
     eq.EquilibriumSolver._newton_step = newton_step
     eq.EquilibriumSolver._converge = converge
     eq.EquilibriumSolver.solve = traced_solve
     episode.equilibrium_cfg_for = cfg_with_precision
+    episode.Episode.__init__ = init_at_rate
 
 
-def run(seconds: float, precision: str = "float32", trace: Path | None = None) -> dict:
+def run(
+    seconds: float,
+    precision: str = "float32",
+    trace: Path | None = None,
+    solve_rate_hz: float = 100.0,
+    keep: Path | None = None,
+) -> dict:
     """Run the trial for ``seconds`` of wall time and return the counts."""
-    from clothlab.protocols.runner import RunCfg, run_subtask
+    from clothlab.protocols.runner import run_subtask
 
     counts: collections.Counter = collections.Counter()
     passes: list = []
     t0 = time.perf_counter()
-    cfg = RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
     finished = False
     with contextlib.ExitStack() as stack:
         out = stack.enter_context(trace.open("w")) if trace else None
-        _wrap(counts, passes, t0 + seconds, precision, out)
-        tmp = stack.enter_context(tempfile.TemporaryDirectory())
+        _wrap(counts, passes, t0 + seconds, precision, out, solve_rate_hz)
+        folder = keep or Path(stack.enter_context(tempfile.TemporaryDirectory())) / "run"
         with contextlib.suppress(_Budget):
-            run_subtask(cfg, Path(tmp) / "run")
+            run_subtask(profiled_trial(), folder)
             finished = True
     wall = time.perf_counter() - t0
     its = np.array([p[0] for p in passes]) if passes else np.zeros(0)
@@ -121,6 +146,7 @@ def run(seconds: float, precision: str = "float32", trace: Path | None = None) -
     return {
         "benchmark": "solve_passes",
         "precision": precision,
+        "solve_rate_hz": solve_rate_hz,
         "trial_finished": finished,
         "wall_s": wall,
         "passes": len(passes),
@@ -139,12 +165,17 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=150.0, help="wall-time budget (150)")
     ap.add_argument("--precision", choices=("float32", "float64"), default="float32",
                     help="the equilibrium solver's path (float32, the default)")  # fmt: skip
+    ap.add_argument("--solve-rate", type=float, default=100.0, metavar="HZ",
+                    help="the episode's equilibrium solve rate (100 Hz, the default)")  # fmt: skip
     ap.add_argument("--trace", type=Path, help="JSON-lines file of every solve, as it finishes")
+    ap.add_argument("--keep", type=Path, metavar="DIR", help="keep the trial's output folder here")
     ap.add_argument("--out", type=Path, help="results file")
     a = ap.parse_args()
     from clothlab.platform.provenance import provenance
 
-    row = run(a.seconds, a.precision, a.trace) | {"provenance": provenance()}
+    if a.solve_rate <= 0:
+        ap.error(f"--solve-rate must be positive, got {a.solve_rate}")
+    row = run(a.seconds, a.precision, a.trace, a.solve_rate, a.keep) | {"provenance": provenance()}
     out = a.out or RESULTS / f"solve_passes-{socket.gethostname()}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(row, indent=2) + "\n")

@@ -60,7 +60,8 @@ def _module_at(rev: str, tmp: Path):
 def run(t_from: float, solves: int, base: str, precision: str, tol: float | None) -> dict:
     """Run the trial until ``solves`` shadow solves are done; return the rows and totals."""
     from clothlab.platform import equilibrium as work
-    from clothlab.protocols.runner import RunCfg, run_subtask
+    from clothlab.protocols.runner import run_subtask
+    from solve_passes import profiled_trial
 
     rows: list[dict] = []
     shadows: dict = {}
@@ -102,7 +103,7 @@ def run(t_from: float, solves: int, base: str, precision: str, tol: float | None
             raise _Done
         return result
 
-    cfg = RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
+    cfg = profiled_trial()
     with tempfile.TemporaryDirectory() as tmp:
         base_mod = _module_at(base, Path(tmp))
         work.EquilibriumSolver.solve = shadowed

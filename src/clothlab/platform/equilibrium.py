@@ -382,12 +382,12 @@ class EquilibriumSolver:
             if not self._let_go(groups, contact_n, r, fixed) and not slid:
                 break
             reuse = False  # the next pass starts from this one's state, with a fresh stiffness
+        eq = self._result(x, x_sim, r, friction, groups, fixed, balance, self._weight_N, it)
         converged = self._closed(balance, x, r, fixed, self._settled_last)
         limit = self.cfg.max_displacement_m
-        if limit is not None and float(np.abs(x - x_sim).max(initial=0.0)) > limit:
+        if limit is not None and eq.displacement_max_m > limit:
             converged = False  # the balance of another configuration, not of the simulated one
         self._last = (fixed.copy(), x, x_sim, converged)
-        eq = self._result(x, x_sim, r, friction, groups, fixed, balance, self._weight_N, it)
         return eq if eq.converged == converged else dataclasses.replace(eq, converged=converged)
 
     def _closed(
@@ -595,7 +595,7 @@ class EquilibriumSolver:
         # solve's final pass may have let go of contacts or freed sliding supports after its
         # last factorisation (measured: a dressing trial crashed on a size mismatch there)
         stale = self._lu_free is None or not np.array_equal(self._lu_free, free)
-        if refactor or stale or self._lu is None or self._lu_damping != damping:
+        if refactor or stale or self._lu_damping != damping:
             jac = self.stiffness(x)[free][:, free]
             mass = np.repeat(self.world.masses, 3)[free] * damping
             self._lu, self._lu_damping = _factor(-jac + sparse.diags(mass)), damping
