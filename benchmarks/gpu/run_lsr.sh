@@ -1,10 +1,11 @@
-# LSR training on the GPU machine (see prepare.sh); EP epochs, three or four runs side by side
+# LSR training on the GPU machine (see prepare.sh); EP epochs, three or four runs side by side;
+# XA: extra `lsr train` arguments for every run (e.g. XA="--beta 0.125 --gamma 6.25")
 export PYTHONPATH=$PWD/.gpu/site:$PWD/src PYTHONUNBUFFERED=1
 EP=${EP:-200}
 mkdir -p $OUT/runs
 nvidia-smi --query-gpu=name --format=csv,noheader
 T=${T:-360}  # seconds per run
-run() { timeout $T python3 -m clothlab.cli.main lsr train "$1" --epochs $EP --device cuda --threads 4 --quiet $3 --out $OUT/runs/$2 > /tmp/$2.log 2>&1; echo "$2 exit $?" >> /tmp/$2.log; }
+run() { timeout $T python3 -m clothlab.cli.main lsr train "$1" --epochs $EP --device cuda --threads 4 --quiet $3 ${XA:-} --out $OUT/runs/$2 > /tmp/$2.log 2>&1; echo "$2 exit $?" >> /tmp/$2.log; }
 start=$(date +%s)
 run .gpu/stack64 normal "" &
 run .gpu/stackhard64 hard "" &

@@ -114,8 +114,10 @@ def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, caps
     assert main(["lsr", "build", str(run), "--tau", "1", "--c-max", "2"]) == 2
     assert "either --tau" in capsys.readouterr().err
     argv = ["lsr", "train", str(root / "data"), "--epochs", "1", "--width", "4", "--quiet",
-            "--out", str(tmp_path / "r")]  # fmt: skip
+            "--beta", "0.125", "--gamma", "6.25", "--out", str(tmp_path / "r")]  # fmt: skip
     assert main(argv) == 0
+    cfg = json.loads((tmp_path / "r" / "model.json").read_text())["cfg"]
+    assert (cfg["beta_max"], cfg["gamma"]) == (0.125, 6.25)  # the weights reach the training
     argv = ["lsr", "plan", str(tmp_path / "r"), "--start", str(images[0]),
             "--goal", str(images[1]), "--out", str(tmp_path / "p")]  # fmt: skip
     assert main(argv) == 2

@@ -215,6 +215,21 @@ def _register_train(group: argparse._SubParsersAction) -> None:
         action="store_true",
         help="train Paper B's baseline VAE without the action term",
     )
+    t.add_argument(
+        "--beta",
+        type=float,
+        default=2.0,
+        metavar="B",
+        help="final KL weight β (default 2, Paper B at 256 px; the reconstruction term sums "
+        "over pixels, so a smaller image weighs it less against β and γ)",
+    )
+    t.add_argument(
+        "--gamma",
+        type=float,
+        default=100.0,
+        metavar="G",
+        help="weight γ of the action term (default 100, Paper B)",
+    )
     t.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N")
     t.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
     t.add_argument(
@@ -441,6 +456,8 @@ def _run_train(args: argparse.Namespace) -> int:
             seed=args.seed,
             threads=args.threads,
             action_term=not args.no_action_term,
+            beta_max=args.beta,
+            gamma=args.gamma,
             resume=not args.restart,
             progress=not args.quiet,
         ).text

@@ -170,6 +170,8 @@ def train_job(
     seed: int = 0,
     threads: int = 1,
     action_term: bool = True,
+    beta_max: float = 2.0,
+    gamma: float = 100.0,
     resume: bool = True,
     progress: bool = True,
 ) -> LsrSummary:
@@ -203,6 +205,8 @@ def train_job(
         seed=seed,
         threads=threads,
         use_action_term=action_term,
+        beta_max=beta_max,
+        gamma=gamma,
     )
     run = train_mapping(data, cfg, out, resume=resume, progress=progress)
     info = run.info
