@@ -41,8 +41,8 @@ def test_protocol_run_dressing_refuses_bad_heads_and_shirts(tmp_path, capsys):
     assert "--A --B --C --D" in capsys.readouterr().err
     assert main([*base, "--head", "sh", "--tshirt", "poncho"]) == 2
     assert "hm-s" in capsys.readouterr().err
-    assert main([*base, "--head", "sh", "--start", "fd"]) == 2  # the baseline does not attempt fd
-    assert "attempts pg2, pg1" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--start", "pg3"]) == 2  # no such start
+    assert "pg2, pg1, cr, ft, fd" in capsys.readouterr().err
     towel = ["protocol", "run", "towel", "--start", "pg2", "--head", "sh", "--out", str(tmp_path)]
     assert main(towel) == 2
     assert "dressing task" in capsys.readouterr().err

@@ -51,6 +51,26 @@ def test_the_free_halves_of_the_head_are_read_from_the_picture():
     assert front == pytest.approx(0.5, abs=0.03) and back == pytest.approx(0.5, abs=0.03)
 
 
+def test_the_rim_outside_the_head_tells_cloth_round_it_from_a_panel_edge():
+    from clothlab.platform.head_scene import HEAD_BGR
+    from clothlab.protocols.baselines.vision import head_rim_cloth_halves
+    from clothlab.protocols.strategy import Observation
+
+    mpp, img = 0.002, np.full((200, 200, 3), 235, np.uint8)  # the table
+    origin = (-0.2, 0.2)
+    rows, cols = np.mgrid[0:200, 0:200]
+    x, y = origin[0] + (cols + 0.5) * mpp, origin[1] - (rows + 0.5) * mpp
+    r = np.hypot(x, y)
+    img[r < 0.10] = (200, 130, 50)  # a shirt all round the head ...
+    img[r < 0.05] = HEAD_BGR  # ... seen through its opening
+    obs = Observation(0.0, img, mpp, origin, {}, {}, {})
+    assert head_rim_cloth_halves(obs, (0.0, 0.0), 0.05, 0.0) == pytest.approx((1.0, 1.0))
+    img[x > 0] = 235  # a panel ending at the head's middle: the right half's rim sees table
+    img[(r < 0.05) & (x > 0)] = HEAD_BGR
+    left, right = head_rim_cloth_halves(obs, (0.0, 0.0), 0.05, 0.0)
+    assert left == pytest.approx(1.0) and right == pytest.approx(0.0)
+
+
 def test_centring_moves_the_opening_towards_the_covered_half():
     """Seen through the opening, the head's +y half is free: the opening lies towards +y, so it
     must move to -y, towards the half the cloth still covers (the picture convention above)."""

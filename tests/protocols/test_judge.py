@@ -14,7 +14,7 @@ from clothlab.protocols.judge import JudgeCfg, judge_trial
 L, W, TOP = 0.5, 0.3, 0.73
 
 
-def _recording(folded: np.ndarray, start="pg2", grasps=None) -> Recording:
+def _recording(folded: np.ndarray, start="pg2", grasps=None, man=True) -> Recording:
     mesh = rectangle_mesh(L, W, 10)
     flat = np.c_[mesh.rest_uv, np.full(mesh.vertex_count, TOP + 0.004)]
     rec = Recording(meta={
@@ -29,6 +29,9 @@ def _recording(folded: np.ndarray, start="pg2", grasps=None) -> Recording:
         t += 1.0
         rec.add_event(t, "phase_end", phase=phase, segment=0, holding=grasps[phase])
     rec.add_snapshot(t, flat)
+    if not man:  # the strategy stopped after its grasps
+        rec.final = {"positions": flat, "faces": mesh.faces, "rest_uv": mesh.rest_uv}
+        return rec.finish()
     rec.add_event(t, "phase_start", phase="MAN", segment=0, holding={"left": 1, "right": 1})
     rec.add_event(t + 0.5, "move", members=["left", "right"], duration_s=2.0)
     for k in range(11):  # wrist forces: left 3 N constant, right ramps 0 → 10 N
@@ -75,6 +78,15 @@ def test_a_grasp_not_made_fails_it_and_everything_after():
     grasps = {"GR1": {"left": 3}, "GR2": {"left": 3, "right": 0}}
     seg = judge_trial(_recording(_folded(0.04), start="ft", grasps=grasps)).segments[0]
     assert seg.phases == {"GR1": 1, "GR2": 0, "MAN": 0}  # the second hand never held cloth
+
+
+def test_a_first_grasp_kept_counts_when_the_second_fails_and_man_never_starts():
+    grasps = {"GR1": {"left": 3}, "GR2": {"left": 3, "right": 0}}
+    seg = judge_trial(_recording(_folded(), start="ft", grasps=grasps, man=False)).segments[0]
+    assert seg.phases == {"GR1": 1, "GR2": 0, "MAN": 0}  # as the paper's ft rows: GR1 > GR2
+    lost = {"GR1": {"left": 3}, "GR2": {"left": 0, "right": 0}}  # dropped on the way
+    seg = judge_trial(_recording(_folded(), start="ft", grasps=lost, man=False)).segments[0]
+    assert seg.phases == {"GR1": 0, "GR2": 0, "MAN": 0}
 
 
 def test_a_successful_fold_counts_its_grasps_as_made():

@@ -22,8 +22,13 @@ from clothlab.cloth.start import StartCfg, hanging
 #: Named points each pre-grasped start holds.
 PREGRASP_POINTS = {"pg2": ("neck_left", "neck_right"), "pg1": ("neck_left",)}
 #: Where a lying garment's centre is on the table, world x, y [m] (the dressing layout: beyond
-#: the head, :class:`clothlab.platform.head_scene.HeadPlacementCfg`).
-LAYOUT_CENTRE_XY_M = (0.0, 0.30)
+#: the head, :class:`clothlab.platform.head_scene.HeadPlacementCfg`, towards the left robot so
+#: that its hand reaches the neck point on its side past the head; the hem ends at the table's
+#: far edge).
+LAYOUT_CENTRE_XY_M = (-0.08, 0.33)
+#: ``cr``: the point the shirt is held above and dropped, world x, y [m]: nearer the left robot
+#: than the lying layout (a Panda reaches the table top there) and clear of the head.
+DROP_XY_M = (-0.25, 0.25)
 
 
 def layer_gap_m(thickness_m: float) -> float:

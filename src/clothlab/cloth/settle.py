@@ -175,12 +175,12 @@ def _garment_layout(start, mesh, scene, rng, cfg: StartCfg):
     if start == "fd":
         return garment_folded(mesh, table, rng, cfg, lay), ()
     if start == "cr":  # the protocol's grasp point, lifted over the lying layout's place
-        from clothlab.cloth.garment_start import LAYOUT_CENTRE_XY_M
+        from clothlab.cloth.garment_start import DROP_XY_M
 
         grasp = (mesh.vertex("cr_grasp"),)
         rest = mesh.rest_uv
         reach = float(np.linalg.norm(rest - rest[grasp[0]], axis=1).max())
-        xy = np.asarray(LAYOUT_CENTRE_XY_M) + rng.uniform(
+        xy = np.asarray(DROP_XY_M) + rng.uniform(
             -cfg.placement_jitter_m, cfg.placement_jitter_m, size=2
         )
         z = table.height_m + cfg.drop_clearance_m + cfg.drop_margin_m + reach

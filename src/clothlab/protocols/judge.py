@@ -7,7 +7,9 @@ Rules (SPEC §3, with the simulator's exact observables):
 
 - **Grasp phases.** GR1 is made when at least one hand holds cloth at the end of the phase; GR2
   when two do. It is *held* if at least as many hands still hold cloth when the segment's MAN
-  phase starts (a grasp lost on the way fails it).
+  phase starts (a grasp lost on the way fails it), or, where the trial stopped before MAN (a
+  failed GR2), at the end of the segment's last phase: a GR1 made and kept succeeds although
+  the GR2 after it failed, as in the paper's Table C.2.
 - **Fold (Task 2).** After MAN, opposite corners must lie together: fold 1 succeeds when the four
   corners pair up across a fold line (along the length or the width) with each pair closer than
   ``corner_tolerance_m``; fold 2 when all four corners lie together; fold 3 when they still do and
@@ -97,7 +99,11 @@ def _raw_phases(phases, events, seg: int, rec) -> dict[str, bool | None]:
     raw: dict[str, bool | None] = {}
     man = events.get((seg, "MAN"), {})
     man_start = man.get("phase_start")
-    held = _holding(man_start) if man_start is not None else 0
+    if man_start is not None:
+        held = _holding(man_start)
+    else:  # the segment stopped before MAN: a grasp made is held if it lasted to its last phase
+        ends = [ev["phase_end"] for (s, _), ev in events.items() if s == seg and "phase_end" in ev]
+        held = _holding(max(ends, key=lambda e: e.time_s)) if ends else 0
     if man_start is not None:
         t1 = man["phase_end"].time_s if "phase_end" in man else float("inf")
         lost = {e.detail["member"] for e in rec.events

@@ -27,10 +27,16 @@ along x between the robots; the hands point down, lean ``tilt_rad`` outwards (wr
 the head) and close their fingers across the formation, so the hands' bodies stay off the head
 while the fingers pass beside it. pg2 starts so (the user's pre-grasp); pg1 holds the left neck
 point, and GR2 takes the right one from a pre-defined pose relative to the holding hand (blind,
-as the paper's pre-defined grasp poses; it may fail). cr, ft and fd are not attempted.
+as the paper's pre-defined grasp poses; it may fail). From the lying starts (cr, ft, fd) GR1 is
+the paper's too: the left hand pinches at a pre-defined pose close to the table — on the collar
+near the shoulder seam, predicted from the shirt's known position and layout, for ft and fd; where
+the shirt lies for cr (the middle of its pixels in the top view: the shirt spreads as it drops
+and no fixed pose finds it) (:mod:`clothlab.protocols.baselines.dressing_grasp`) — and carries
+the shirt, round the head, to the pg1 hold; pg1's GR2 and MAN follow.
 
 Assumptions: head position, colour and shape, the T-shirt's colour and dimensions, no change of
-illumination (6 of 6 for pg2 and pg1). Parameters are hand-tuned on the coarse preset.
+illumination (6 of 6 for pg2, pg1 and cr), and the T-shirt's position on the table for ft and fd
+(7 of 7). Parameters are hand-tuned on the coarse preset.
 """
 
 from __future__ import annotations
@@ -41,6 +47,7 @@ from typing import ClassVar
 import numpy as np
 
 from clothlab.errors import ClothlabError
+from clothlab.protocols.baselines.dressing_grasp import LYING_STARTS
 from clothlab.protocols.setup import TrialSetupCfg
 from clothlab.protocols.strategy import Strategy, TrialRun
 from clothlab.robots.ik import Pose
@@ -80,9 +87,9 @@ class StrategyDressing(Strategy):
     name = "dressing"
     description = "Task 3 baseline: Panda pair, team motion guided by the head's free area"
     team = "panda-pair-dressing"
-    supports: ClassVar[dict[str, tuple[str, ...]]] = {"dressing": ("pg2", "pg1")}
+    supports: ClassVar[dict[str, tuple[str, ...]]] = {"dressing": ("pg2", "pg1", "cr", "ft", "fd")}
     assumptions = frozenset({"head_position", "head_color", "head_shape", "cloth_color",
-                             "cloth_dimensions", "illumination"})  # fmt: skip
+                             "cloth_dimensions", "cloth_position", "illumination"})  # fmt: skip
     stretch = 1.05
     """Formation: the hands hold the neck points this many times the neck width A apart ..."""
     stretch_min = 0.90
@@ -122,6 +129,14 @@ class StrategyDressing(Strategy):
     """A restart first backs the team straight up in steps of this [m]."""
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
+    flat_pinch_height_m = 0.004
+    """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
+    pile_pinch_height_m = 0.025
+    """... cr: this far, into the crumpled pile (the fingers pass through cloth) [m]."""
+    approach_m = 0.08
+    """GR1 comes down onto its pose from this far above it [m]."""
+    carry_side_x_m = -0.35
+    """GR1 carries the shirt to the pg1 hold through this world x, clear of the head [m]."""
 
     setup = TrialSetupCfg(hold_centre_xy_m=(0.0, -0.28), hold_clearance_m=0.06, lean_rad=0.5)
     """pg1/pg2: the collar's neck points (where it meets the shoulder seams) are held, the shirt
@@ -132,11 +147,13 @@ class StrategyDressing(Strategy):
         return {"left neck point": (0.40, 1.0), "right neck point": (0.60, 1.0)}
 
     def run(self, trial: TrialRun) -> None:
-        """GR2 (pg1), then MAN; stops at the first phase it cannot do."""
+        """GR1 (cr, ft, fd), GR2 (all but pg2), then MAN; stops at the first phase it cannot do."""
         head, shirt = trial.knowledge.head(), trial.knowledge.garment()
         rng = trial.episode.spawn_rng()
         self._last_forces, self._commanded = None, None
-        if trial.start == "pg1" and not self._second_collar(trial, shirt):
+        if trial.start in LYING_STARTS and not self._first_collar(trial, shirt):
+            return
+        if trial.start != "pg2" and not self._second_collar(trial, shirt):
             return
         table_z = trial.episode.world.cfg.table.height_m
         with trial.phase("MAN", 0):
@@ -243,8 +260,9 @@ class StrategyDressing(Strategy):
                 return False
             left, right = self._free_halves(trial, head, yaw)
             trial.episode.event(
-                "centring", free=[left, right], y_m=float(centre[1]), z_m=float(centre[2])
-            )  # the loop's record: does the team move the opening towards the head?
+                "centring", free=[left, right], rim_cloth=self._rim_cloth(trial, head, yaw),
+                y_m=float(centre[1]), z_m=float(centre[2]),
+            )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
             if min(left, right) >= self.free_fraction:
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
@@ -290,6 +308,17 @@ class StrategyDressing(Strategy):
 
         return head_free_halves(trial.observe(), head.xy_m, head.head.radius_m, yaw + np.pi / 2)
 
+    def _rim_cloth(self, trial: TrialRun, head, yaw: float) -> list[float]:
+        """Cloth fraction just outside each half of the head's circle, as the centring records it.
+
+        Not used to steer yet: it may tell the opening over the head from a panel's edge.
+        """
+        from clothlab.protocols.baselines.vision import head_rim_cloth_halves
+
+        halves = head_rim_cloth_halves(trial.observe(), head.xy_m, head.head.radius_m,
+                                       yaw + np.pi / 2)  # fmt: skip
+        return [float(v) for v in halves]
+
     def _release(self, trial: TrialRun) -> None:
         """Let go, lift the hands out of the way, let the shirt fall."""
         ep = trial.episode
@@ -305,18 +334,84 @@ class StrategyDressing(Strategy):
             ep.move(up)
         ep.wait(self.release_wait_s)
 
+    # -- cr, ft, fd -------------------------------------------------------------------------------
+
+    def _first_collar(self, trial: TrialRun, shirt) -> bool:
+        """GR1: the left hand pinches at a pre-defined pose, then carries the shirt to pg1's hold.
+
+        See :mod:`~clothlab.protocols.baselines.dressing_grasp`.
+        """
+        from clothlab.protocols.baselines.dressing_grasp import predicted_neck_point
+
+        ep = trial.episode
+        table_z = ep.world.cfg.table.height_m
+        with trial.phase("GR1", 0):
+            if trial.start == "cr":  # the pile's middle, seen from above (its colour is known)
+                xy, z = self._pile_point(trial), table_z + self.pile_pinch_height_m
+            else:  # the collar's neck point on the left robot's side (−x)
+                centre, yaw = trial.knowledge.cloth_pose()
+                xy = predicted_neck_point(shirt, trial.start, centre, yaw, -1.0)
+                z = table_z + self.flat_pinch_height_m
+            target = np.array([xy[0], xy[1], z])
+            ep.event("grasp_target", phase="GR1", member="left", position_m=target.tolist())
+            try:
+                for p in (target + self.approach_m * _Z, target):
+                    ep.move(trial.grasp_poses({"left": p}))
+                if not ep.close("left"):
+                    return False
+                self._carry_to_hold(trial, target, table_z, shirt)
+            except ClothlabError as error:
+                ep.event("unreachable", phase="GR1", segment=0, error=str(error))
+                return False
+            ep.wait(self.setup.settle_s)
+        return True
+
+    def _pile_point(self, trial: TrialRun) -> np.ndarray:
+        """cr: the shirt pixel nearest the centre of all the shirt's pixels in the top view."""
+        from clothlab.cloth.garment_start import DROP_XY_M
+        from clothlab.protocols.baselines.vision import cloth_points, nearest_cloth_point
+
+        obs = trial.observe()
+        seen = cloth_points(obs)
+        if not len(seen):
+            return np.asarray(DROP_XY_M, dtype=float)  # nothing seen: where it was dropped
+        return nearest_cloth_point(obs, seen.mean(axis=0))
+
+    def _carry_to_hold(self, trial: TrialRun, picked, table_z: float, shirt) -> None:
+        """Up from the pinch, round the head on its −x side, to the pg1 hold (the setup's)."""
+        setup = self.setup
+        lift = min(shirt.length_m + setup.hold_clearance_m, setup.hold_height_max_m)
+        hold = np.array([*setup.hold_centre_xy_m, table_z + lift])
+        for x, y in ((picked[0], picked[1]), (self.carry_side_x_m, picked[1]),
+                     (self.carry_side_x_m, hold[1])):  # fmt: skip
+            trial.episode.move(trial.grasp_poses({"left": np.array([x, y, hold[2]])}))
+        trial.episode.move({"left": team_pose(hold, [1.0, 0.0, 0.0], setup.lean_rad)})
+
     # -- pg1 --------------------------------------------------------------------------------------
+
+    @staticmethod
+    def second_collar_targets(held, shirt) -> tuple[np.ndarray, np.ndarray]:
+        """GR2's blind tool positions, from the left hand's: above the pinch, and the pinch [m].
+
+        Hung from one neck point, the shirt turns until its centre of mass is below the hold: the
+        other neck point hangs about 0.94 A across (+x) and 0.33 A down in the hold's layout
+        (both presets, both catalogue shirts), a little lower once settled. The right hand comes
+        down onto it from 6 cm above, the paper's "downward motion along the collar". (An offset
+        of 0.35 A across and 0.9 A down, used before, put the right hand into the left one: GR2
+        was unreachable.)
+        """
+        pinch = np.asarray(held, dtype=float) + np.array(
+            [0.9 * shirt.neck_width_m, 0.0, -0.45 * shirt.neck_width_m]
+        )
+        return pinch + 0.06 * _Z, pinch
 
     def _second_collar(self, trial: TrialRun, shirt) -> bool:
         """GR2: the right hand pinches the right neck point from a pre-defined pose (blind)."""
         with trial.phase("GR2", 0):
             held = trial.observe().tool_positions_m["left"]
-            # hung from the left neck point, the collar falls away below it towards +x: the
-            # right neck point hangs about the neck width down and a third of it across
-            target = held + np.array([0.35 * shirt.neck_width_m, 0.0, -0.9 * shirt.neck_width_m])
             try:
-                trial.episode.move({"right": team_pose(target + 0.06 * _Z, [-1.0, 0, 0], 0.0)})
-                trial.episode.move({"right": team_pose(target, [-1.0, 0, 0], 0.0)})
+                for target in self.second_collar_targets(held, shirt):
+                    trial.episode.move({"right": team_pose(target, [-1.0, 0, 0], 0.0)})
             except ClothlabError as error:
                 trial.episode.event("unreachable", phase="GR2", segment=0, error=str(error))
                 return False

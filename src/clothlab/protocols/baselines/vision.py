@@ -74,6 +74,23 @@ def head_mask(image: np.ndarray, tolerance: int = 40) -> np.ndarray:
     return diff <= tolerance
 
 
+def _half_fractions(obs, mask, centre_xy, r_in: float, r_out: float, yaw: float):
+    """Fraction of ``mask`` pixels in each half of the ring ``r_in <= r < r_out`` (see below)."""
+    h, w = mask.shape
+    mpp = obs.top_view_mpp
+    x0, y0 = obs.top_view_origin_m
+    xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
+    ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
+    r2 = xs[None, :] ** 2 + ys[:, None] ** 2
+    ring = (r2 >= r_in**2) & (r2 < r_out**2)
+    side = np.cos(yaw) * xs[None, :] + np.sin(yaw) * ys[:, None]
+    out = []
+    for half in (ring & (side < 0), ring & (side >= 0)):
+        n = int(half.sum())
+        out.append(float((mask & half).sum() / n) if n else 0.0)
+    return out[0], out[1]
+
+
 def head_free_halves(obs, centre_xy, radius_m: float, yaw: float) -> tuple[float, float]:
     """Free (seen) fraction of each half of the head's circle in the top view.
 
@@ -84,15 +101,16 @@ def head_free_halves(obs, centre_xy, radius_m: float, yaw: float) -> tuple[float
     Returns:
         ``(left, right)``: the fraction of each half's pixels that see the head, not cloth.
     """
-    mask, mpp = head_mask(obs.top_view), obs.top_view_mpp
-    h, w = mask.shape
-    x0, y0 = obs.top_view_origin_m
-    xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
-    ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
-    disc = xs[None, :] ** 2 + ys[:, None] ** 2 < radius_m**2
-    side = np.cos(yaw) * xs[None, :] + np.sin(yaw) * ys[:, None]
-    out = []
-    for half in (disc & (side < 0), disc & (side >= 0)):
-        n = int(half.sum())
-        out.append(float((mask & half).sum() / n) if n else 0.0)
-    return out[0], out[1]
+    return _half_fractions(obs, head_mask(obs.top_view), centre_xy, 0.0, radius_m, yaw)
+
+
+def head_rim_cloth_halves(obs, centre_xy, radius_m: float, yaw: float,
+                          width_m: float = 0.02) -> tuple[float, float]:  # fmt: skip
+    """Cloth fraction of each half of the ring ``width_m`` wide just outside the head's circle.
+
+    Split as :func:`head_free_halves`. Where the head is seen through the neck opening the shirt
+    lies all round it (the rim is cloth on both sides); where a panel's edge crosses the head,
+    the rim beyond the free part sees the table.
+    """
+    return _half_fractions(obs, cloth_mask(obs.top_view), centre_xy, radius_m,
+                           radius_m + width_m, yaw)  # fmt: skip
