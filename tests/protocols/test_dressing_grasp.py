@@ -46,27 +46,58 @@ def test_the_offsets_span_the_neck_width_and_other_starts_are_refused():
         neck_points_offsets(SHIRT, "cr")
 
 
-def test_gr2s_blind_pose_is_reachable_beside_the_pg1_hold():
-    """The right hand's pre-defined GR2 pose, from the pg1 hold, is in reach and clear of the
-    left hand (a former offset put it into the left hand: unreachable in every trial)."""
+@pytest.fixture(scope="module")
+def motion():
+    """The dressing team's IK with the big head's obstacles (the larger of the two)."""
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg, head_obstacles
-    from clothlab.protocols.baselines.dressing import StrategyDressing
     from clothlab.robots.ik import IKSolver
     from clothlab.robots.mjcf import build_team_model, get_team
     from clothlab.robots.motion import TeamMotion
+
+    head = HeadPlacementCfg(HeadCfg("bh", 0.40))
+    team = get_team("panda-pair-dressing")
+    model = build_team_model(team.with_obstacles(*head_obstacles(head, TABLE.height_m)))
+    return TeamMotion(model, IKSolver(model))
+
+
+def _chain(motion, targets, q):
+    for t in targets:
+        r = motion.ik.solve(t, q0=q, frozen=motion.held_bases)
+        assert r.converged, (t, r.position_error_m)
+        q = r.q.copy()
+    return q
+
+
+@pytest.mark.parametrize("start", ["ft", "fd", "cr"])
+def test_gr1_pinch_and_carry_are_in_reach_and_gr2s_blind_pose_beside_the_hold(motion, start):
+    """From a lying start's pinch (the nominal layout's neck point; cr: its drop point) the
+    carry to the pg1 hold is in the left Panda's reach past the head, and from the hold the right
+    hand's pre-defined GR2 pose is in reach and clear of the left hand. (Measured before: the
+    layout at (0, 0.30) put the ft pinch 2 cm inside the head's keep-out, the drop point out of
+    reach, and GR2's former offset put the right hand into the left one.)"""
+    from clothlab.cloth.garment_start import DROP_XY_M, LAYOUT_CENTRE_XY_M
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.robots.motion import grasp_pose
     from clothlab.robots.motion import leaning_down_pose as team_pose
 
-    s = StrategyDressing()
-    team = get_team(s.team)
-    head = HeadPlacementCfg(HeadCfg("bh", 0.40))
-    model = build_team_model(team.with_obstacles(*head_obstacles(head, TABLE.height_m)))
-    motion = TeamMotion(model, IKSolver(model))
-    hold = np.array([*s.setup.hold_centre_xy_m, TABLE.height_m + 0.56])
-    left = motion.ik.solve({"left": team_pose(hold, [1.0, 0, 0], s.setup.lean_rad)},
-                           q0=motion.qpos, frozen=motion.held_bases)  # fmt: skip
-    assert left.converged
-    for target in s.second_collar_targets(hold, SHIRT):
-        r = motion.ik.solve({"right": team_pose(target, [-1.0, 0, 0], 0.0)}, q0=left.q,
-                            frozen=motion.held_bases)  # fmt: skip
-        assert r.converged, r.position_error_m
+    s, team, z = StrategyDressing(), motion.team, TABLE.height_m
+    if start == "cr":
+        xy = np.asarray(DROP_XY_M)
+    else:  # the unjittered layout: centre offset from the bounding box's as laid out
+        mesh = tshirt_mesh_for(SHIRT, "coarse")
+        p = (garment_flat if start == "ft" else garment_folded)(
+            mesh, TABLE, np.random.default_rng(0), StartCfg(0.0, 0.0), 0.0012
+        )
+        centre, yaw = _pose(mesh, p)
+        assert np.hypot(*(p[:, :2].max(0) + p[:, :2].min(0)) / 2 - LAYOUT_CENTRE_XY_M) < 1e-9
+        xy = predicted_neck_point(SHIRT, start, centre, yaw, -1.0)
+    pinch = np.array([xy[0], xy[1], z + 0.004])
+    path, hold = s.carry_waypoints(pinch, z, SHIRT)
+    above = pinch + np.array([0.0, 0.0, s.approach_m])
+    targets = [{"left": grasp_pose(team, "left", p)} for p in (above, pinch, *path)]
+    q = _chain(motion, targets, motion.qpos)
+    q = _chain(motion, [{"left": hold}], q)
+    held = np.asarray(hold.position_m)
+    _chain(motion, [{"right": team_pose(t, [-1.0, 0, 0], 0.0)}
+                    for t in s.second_collar_targets(held, SHIRT)], q)  # fmt: skip

@@ -135,8 +135,10 @@ class StrategyDressing(Strategy):
     """... cr: this far, into the crumpled pile (the fingers pass through cloth) [m]."""
     approach_m = 0.08
     """GR1 comes down onto its pose from this far above it [m]."""
-    carry_side_x_m = -0.35
-    """GR1 carries the shirt to the pg1 hold through this world x, clear of the head [m]."""
+    carry_side_x_m = -0.40
+    """GR1 carries the shirt to the pg1 hold through this world x, clear of the head [m] ..."""
+    carry_height_m = 0.65
+    """... with the hand this high above the table (the shirt hangs clear of it) [m]."""
 
     setup = TrialSetupCfg(hold_centre_xy_m=(0.0, -0.28), hold_clearance_m=0.06, lean_rad=0.5)
     """pg1/pg2: the collar's neck points (where it meets the shoulder seams) are held, the shirt
@@ -378,14 +380,33 @@ class StrategyDressing(Strategy):
         return nearest_cloth_point(obs, seen.mean(axis=0))
 
     def _carry_to_hold(self, trial: TrialRun, picked, table_z: float, shirt) -> None:
-        """Up from the pinch, round the head on its −x side, to the pg1 hold (the setup's)."""
-        setup = self.setup
+        """From the pinch to the pg1 hold (the setup's), the shirt kept off the head.
+
+        Up 25 cm; out to ``carry_side_x_m`` and back towards the robots, the shirt dragging on
+        the table; up to ``carry_height_m``, where the hanging shirt clears the table; forward
+        past the head on its −x side; across to above the hold; down into the hold's pose. (A
+        path at the hold's height dragged the shirt's far part over the head: measured in the
+        first ft trial, the other neck point stayed behind the head on the table.) Each
+        waypoint is in the left Panda's reach from the pinches of all three lying starts.
+        """
+        path, hold = self.carry_waypoints(picked, table_z, shirt)
+        for point in path:
+            trial.episode.move(trial.grasp_poses({"left": point}))
+        trial.episode.move({"left": hold})
+
+    def carry_waypoints(self, picked, table_z: float, shirt) -> tuple[list[np.ndarray], Pose]:
+        """The carry's tool positions (the tool pointing down) and the pg1 hold's pose."""
+        setup, x_side, high = self.setup, self.carry_side_x_m, table_z + self.carry_height_m
         lift = min(shirt.length_m + setup.hold_clearance_m, setup.hold_height_max_m)
         hold = np.array([*setup.hold_centre_xy_m, table_z + lift])
-        for x, y in ((picked[0], picked[1]), (self.carry_side_x_m, picked[1]),
-                     (self.carry_side_x_m, hold[1])):  # fmt: skip
-            trial.episode.move(trial.grasp_poses({"left": np.array([x, y, hold[2]])}))
-        trial.episode.move({"left": team_pose(hold, [1.0, 0.0, 0.0], setup.lean_rad)})
+        path = [
+            (picked[0], picked[1], table_z + 0.25),
+            (x_side, min(picked[1], 0.15), table_z + 0.40),
+            (x_side, 0.06, high),
+            (x_side, hold[1], high),
+            (hold[0], hold[1], high),
+        ]
+        return [np.array(p) for p in path], team_pose(hold, [1.0, 0.0, 0.0], setup.lean_rad)
 
     # -- pg1 --------------------------------------------------------------------------------------
 
