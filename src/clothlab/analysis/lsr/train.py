@@ -184,7 +184,9 @@ def train_mapping(
                 )
             model.load_state_dict(ck["model"])
             opt.load_state_dict(ck["opt"])
-            torch.set_rng_state(ck["rng"])
+            # the CPU generator's state: map_location moved it to the device with the rest
+            # (resuming a CUDA run failed: "RNG state must be a torch.ByteTensor")
+            torch.set_rng_state(ck["rng"].cpu())
             start, dm, history, seconds = ck["epoch"], ck["dm"], ck["history"], ck["seconds"]
         x_all = torch.from_numpy(np.ascontiguousarray(data.images.transpose(0, 3, 1, 2)))  # uint8
 
