@@ -218,17 +218,15 @@ def _register_train(group: argparse._SubParsersAction) -> None:
     t.add_argument(
         "--beta",
         type=float,
-        default=2.0,
         metavar="B",
-        help="final KL weight β (default 2, Paper B at 256 px; the reconstruction term sums "
-        "over pixels, so a smaller image weighs it less against β and γ)",
+        help="final KL weight β (default: Paper B's 2 × (image size / 256 px)²: the "
+        "reconstruction term sums over pixels, so the weights shrink with the image)",
     )
     t.add_argument(
         "--gamma",
         type=float,
-        default=100.0,
         metavar="G",
-        help="weight γ of the action term (default 100, Paper B)",
+        help="weight γ of the action term (default: Paper B's 100 × (image size / 256 px)²)",
     )
     t.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N")
     t.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)

@@ -53,6 +53,11 @@ def test_open_run_skips_the_images_unless_needed(run):
     assert open_run(run / "run", images=True).data.images.shape == (120, 32, 32, 3)
 
 
+def test_train_scales_paper_bs_weights_to_the_image_size(run):
+    cfg = json.loads((run / "run" / "model.json").read_text())["cfg"]
+    assert (cfg["beta_max"], cfg["gamma"]) == (2.0 / 64, 100.0 / 64)  # 32 px: (32/256)^2
+
+
 def test_train_again_resumes_the_finished_run(run):
     before = json.loads((run / "run" / "model.json").read_text())["history"]
     summary = train_job(run / "data", run / "run", **TINY)

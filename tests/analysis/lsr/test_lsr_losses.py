@@ -51,6 +51,13 @@ def test_mapping_loss_combines_the_terms():
     assert float(tb["loss"]) == pytest.approx(recon + 2.0 * kl)
 
 
+def test_paper_weights_scale_with_the_reconstruction_terms_pixel_count():
+    from clothlab.analysis.lsr.losses import pixel_scaled_weights
+
+    assert pixel_scaled_weights(256) == (2.0, 100.0)  # Paper B's, at its image size
+    assert pixel_scaled_weights(64) == (0.125, 6.25)  # the recon sum is 16x smaller
+
+
 def test_beta_ramp_scales_with_epochs():
     paper = LSRTrainCfg()
     assert [beta_at(e, paper) for e in (0, 100, 200, 400, 499)] == [0.0, 0.5, 1.0, 2.0, 2.0]

@@ -170,8 +170,8 @@ def train_job(
     seed: int = 0,
     threads: int = 1,
     action_term: bool = True,
-    beta_max: float = 2.0,
-    gamma: float = 100.0,
+    beta_max: float | None = None,
+    gamma: float | None = None,
     resume: bool = True,
     progress: bool = True,
 ) -> LsrSummary:
@@ -180,9 +180,11 @@ def train_job(
     The image size comes from the dataset's manifest. Other arguments map onto
     :class:`~clothlab.analysis.lsr.losses.LSRTrainCfg` and the model preset
     (:meth:`~clothlab.analysis.lsr.models.VAECfg.preset`); ``width`` overrides the preset's.
+    ``beta_max`` and ``gamma`` default to Paper B's scaled to the image size
+    (:func:`~clothlab.analysis.lsr.losses.pixel_scaled_weights`).
     """
     from clothlab.analysis.lsr.data import load_pair_dataset
-    from clothlab.analysis.lsr.losses import LSRTrainCfg
+    from clothlab.analysis.lsr.losses import LSRTrainCfg, pixel_scaled_weights
     from clothlab.analysis.lsr.models import VAECfg
     from clothlab.analysis.lsr.train import train_mapping
 
@@ -197,6 +199,9 @@ def train_job(
         overrides["width"] = width
     if epochs < 1 or batch_size < 1:
         raise ConfigError(f"epochs and batch size must be >= 1, got {epochs} and {batch_size}")
+    scaled = pixel_scaled_weights(overrides["image_size"])
+    beta_max = scaled[0] if beta_max is None else beta_max
+    gamma = scaled[1] if gamma is None else gamma
     cfg = LSRTrainCfg(
         model=VAECfg.preset(preset, **overrides),
         epochs=epochs,

@@ -30,12 +30,14 @@ from clothlab.analysis.lsr.models import VAECfg
 from clothlab.errors import ConfigError
 
 __all__ = [
+    "PAPER_IMAGE_SIZE",
     "LSRTrainCfg",
     "action_loss",
     "beta_at",
     "kl_loss",
     "mapping_loss",
     "pair_distances",
+    "pixel_scaled_weights",
     "recon_loss",
     "update_dm",
 ]
@@ -89,6 +91,24 @@ class LSRTrainCfg:
             raise ConfigError(f"p must be 1, 2 or inf, got {self.p}")
         if min(self.lr, self.gamma + 1, self.beta_max + 1, self.checkpoint_every) <= 0:
             raise ConfigError("lr and checkpoint_every must be > 0; gamma, beta_max >= 0")
+
+
+#: Paper B's image side [px]: its β = 2 and γ = 100 balance a reconstruction term summed over
+#: this many pixels squared.
+PAPER_IMAGE_SIZE = 256
+
+
+def pixel_scaled_weights(image_size: int) -> tuple[float, float]:
+    """Paper B's ``(β, γ)`` scaled by ``(image_size / 256)²``, the reconstruction term's size.
+
+    The reconstruction loss sums over pixels, so at 64 px it is 16× smaller than at Paper B's
+    256 px; with the paper's β and γ unchanged the KL and action terms win and the latent space
+    collapses (measured on the GPU: at 64 px, 200 epochs, d_m stopped at 0.1 and the
+    reconstruction loss was 125; with the scaled weights d_m reached 3.6 and the loss 13;
+    ``benchmarks/results/lsr-gpu-scaled/``).
+    """
+    scale = (image_size / PAPER_IMAGE_SIZE) ** 2
+    return 2.0 * scale, 100.0 * scale
 
 
 def beta_at(epoch: int, cfg: LSRTrainCfg) -> float:
