@@ -99,5 +99,5 @@ def test_gr1_pinch_and_carry_are_in_reach_and_gr2s_blind_pose_beside_the_hold(mo
     q = _chain(motion, targets, motion.qpos)
     q = _chain(motion, [{"left": hold}], q)
     held = np.asarray(hold.position_m)
-    _chain(motion, [{"right": team_pose(t, [-1.0, 0, 0], 0.0)}
+    _chain(motion, [{"right": team_pose(t, [-1.0, 0, 0], s.tilt_rad)}
                     for t in s.second_collar_targets(held, SHIRT)], q)  # fmt: skip

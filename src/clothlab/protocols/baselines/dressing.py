@@ -133,6 +133,8 @@ class StrategyDressing(Strategy):
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
     """... cr: this far, into the crumpled pile (the fingers pass through cloth) [m]."""
+    gr2_wait_s = 1.0
+    """GR2 first waits this long for the shirt hanging from one hand to stop swinging [s]."""
     approach_m = 0.08
     """GR1 comes down onto its pose from this far above it [m]."""
     carry_side_x_m = -0.40
@@ -414,25 +416,28 @@ class StrategyDressing(Strategy):
     def second_collar_targets(held, shirt) -> tuple[np.ndarray, np.ndarray]:
         """GR2's blind tool positions, from the left hand's: above the pinch, and the pinch [m].
 
-        Hung from one neck point, the shirt turns until its centre of mass is below the hold: the
-        other neck point hangs about 0.94 A across (+x) and 0.33 A down in the hold's layout
-        (both presets, both catalogue shirts), a little lower once settled. The right hand comes
-        down onto it from 6 cm above, the paper's "downward motion along the collar". (An offset
-        of 0.35 A across and 0.9 A down, used before, put the right hand into the left one: GR2
-        was unreachable.)
+        Hung from one neck point, the shirt swings and its collar sags: measured on the coarse
+        ``hm-s`` pg1 start, the other neck point lies (0.70, −0.10, −0.86) A from the holding
+        hand after the setup's 0.5 s, and (0.41, −0.29, −0.93), (0.34, −0.27, −0.94),
+        (0.35, −0.31, −0.94), (0.34, −0.33, −0.94) A after 1.0, 1.5, 2.0 and 2.5 s, turning
+        slowly after that. GR2 waits ``gr2_wait_s`` and pinches at (0.40, −0.30, −0.92) A (the
+        hand leaning ``tilt_rad``, its wrist out at +x; 0.35 A across is out of reach after some
+        carries), coming down from 6 cm above, the paper's "downward motion along the collar".
+        (Before 2026-12-21 the pinch was (0.35, 0, −0.9) A with the hand upright, out of reach
+        beside the left hand: GR2 was unreachable.)
         """
-        pinch = np.asarray(held, dtype=float) + np.array(
-            [0.9 * shirt.neck_width_m, 0.0, -0.45 * shirt.neck_width_m]
-        )
+        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.array([0.40, -0.30, -0.92])
         return pinch + 0.06 * _Z, pinch
 
     def _second_collar(self, trial: TrialRun, shirt) -> bool:
         """GR2: the right hand pinches the right neck point from a pre-defined pose (blind)."""
         with trial.phase("GR2", 0):
+            trial.episode.wait(self.gr2_wait_s)  # the hanging shirt's swing dies down
             held = trial.observe().tool_positions_m["left"]
             try:
                 for target in self.second_collar_targets(held, shirt):
-                    trial.episode.move({"right": team_pose(target, [-1.0, 0, 0], 0.0)})
+                    pose = team_pose(target, [-1.0, 0, 0], self.tilt_rad)  # wrist out at +x
+                    trial.episode.move({"right": pose})
             except ClothlabError as error:
                 trial.episode.event("unreachable", phase="GR2", segment=0, error=str(error))
                 return False
