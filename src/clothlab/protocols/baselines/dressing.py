@@ -46,8 +46,8 @@ from typing import ClassVar
 
 import numpy as np
 
+from clothlab.cloth.start import get_start
 from clothlab.errors import ClothlabError
-from clothlab.protocols.baselines.dressing_grasp import LYING_STARTS
 from clothlab.protocols.setup import TrialSetupCfg
 from clothlab.protocols.strategy import Strategy, TrialRun
 from clothlab.robots.ik import Pose
@@ -155,7 +155,8 @@ class StrategyDressing(Strategy):
         head, shirt = trial.knowledge.head(), trial.knowledge.garment()
         rng = trial.episode.spawn_rng()
         self._last_forces, self._commanded = None, None
-        if trial.start in LYING_STARTS and not self._first_collar(trial, shirt):
+        lying = get_start(trial.start).held_points == 0  # cr, ft, fd
+        if lying and not self._first_collar(trial, shirt):
             return
         if trial.start != "pg2" and not self._second_collar(trial, shirt):
             return
@@ -206,15 +207,19 @@ class StrategyDressing(Strategy):
             centre[2] = min(centre[2] + self.retreat_step_m, hover)
             self._go(trial, centre, opening, yaw)
 
-    def _forces(self, trial: TrialRun) -> dict[str, np.ndarray]:
-        """The estimated end-effector forces, the last ones that were measurements."""
-        obs = trial.observe()
+    def _forces(self, trial: TrialRun, obs=None) -> dict[str, np.ndarray]:
+        """The estimated end-effector forces, the last ones that were measurements.
+
+        ``obs``: an observation made now, if one is at hand (each one renders the top view).
+        """
+        obs = trial.observe() if obs is None else obs
         if obs.forces_converged or self._last_forces is None:
             self._last_forces = obs.ee_force_world_N or obs.wrist_force_world_N
         return self._last_forces
 
-    def _too_strong(self, trial: TrialRun) -> bool:
-        return any(np.linalg.norm(f) > self.force_limit_n for f in self._forces(trial).values())
+    def _too_strong(self, trial: TrialRun, obs=None) -> bool:
+        forces = self._forces(trial, obs).values()
+        return any(np.linalg.norm(f) > self.force_limit_n for f in forces)
 
     def _lowest(self, head, table_z: float, centre_xy, opening: float) -> float:
         """The lowest tool height at which neither hand comes within ``clearance_m`` of the head."""
@@ -250,21 +255,23 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, ring)
             self._go(trial, centre, opening, yaw)
             trial.episode.wait(self.step_s)  # read the forces at rest, not while moving
-            f = self._forces(trial)
+            obs = trial.observe()
+            f = self._forces(trial, obs)
             if not touched and any(abs(f[m][2] - base[m][2]) > self.contact_force_n for m in f):
                 trial.episode.event("head_contact", z_m=float(centre[2]))
                 touched = True
-            if self._too_strong(trial):
+            if self._too_strong(trial, obs):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
         floor = self._lowest(head, table_z, (hx, hy), wide)
         for _ in range(self.dressing_steps):  # 3. centre the opening on the head
-            if self._too_strong(trial):
+            obs = trial.observe()  # one picture and one force reading per step
+            if self._too_strong(trial, obs):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
-            left, right = self._free_halves(trial, head, yaw)
+            left, right = self._free_halves(obs, head, yaw)
             trial.episode.event(
-                "centring", free=[left, right], rim_cloth=self._rim_cloth(trial, head, yaw),
+                "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
                 y_m=float(centre[1]), z_m=float(centre[2]),
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
             if min(left, right) >= self.free_fraction:
@@ -307,20 +314,19 @@ class StrategyDressing(Strategy):
             self._go(trial, centre + wiggle, wide, yaw)
         return True
 
-    def _free_halves(self, trial: TrialRun, head, yaw: float) -> tuple[float, float]:
+    def _free_halves(self, obs, head, yaw: float) -> tuple[float, float]:
         from clothlab.protocols.baselines.vision import head_free_halves
 
-        return head_free_halves(trial.observe(), head.xy_m, head.head.radius_m, yaw + np.pi / 2)
+        return head_free_halves(obs, head.xy_m, head.head.radius_m, yaw + np.pi / 2)
 
-    def _rim_cloth(self, trial: TrialRun, head, yaw: float) -> list[float]:
+    def _rim_cloth(self, obs, head, yaw: float) -> list[float]:
         """Cloth fraction just outside each half of the head's circle, as the centring records it.
 
         Not used to steer yet: it may tell the opening over the head from a panel's edge.
         """
         from clothlab.protocols.baselines.vision import head_rim_cloth_halves
 
-        halves = head_rim_cloth_halves(trial.observe(), head.xy_m, head.head.radius_m,
-                                       yaw + np.pi / 2)  # fmt: skip
+        halves = head_rim_cloth_halves(obs, head.xy_m, head.head.radius_m, yaw + np.pi / 2)
         return [float(v) for v in halves]
 
     def _release(self, trial: TrialRun) -> None:

@@ -27,8 +27,6 @@ import numpy as np
 
 from clothlab.errors import ConfigError
 
-#: The lying starts this grasp handles.
-LYING_STARTS = ("ft", "fd", "cr")
 #: The nominal layout is built on this mesh preset (the offsets change by millimetres with it).
 LAYOUT_PRESET = "coarse"
 
