@@ -67,8 +67,31 @@ def test_epsilon_and_representative_follow_the_definitions():
         zc = rm.z[rm.members(v)]
         d = pdist(zc, "cityblock")
         assert rm.epsilons[v] == pytest.approx(d.mean() + d.std())
-        dist_to_mean = np.abs(zc - zc.mean(axis=0)).sum(axis=1)
+        # Algorithm 2, line 3.4: the point of the covered region nearest the cluster mean is
+        # the mean itself when it is covered (here every cluster is a tight ball around it)
+        centre = zc.mean(axis=0)
+        dist_to_mean = np.abs(zc - centre).sum(axis=1)
+        assert dist_to_mean.min() <= rm.epsilons[v]
+        assert np.allclose(rm.node_z[v], centre)
         assert rm.representatives[v] == rm.members(v)[np.argmin(dist_to_mean)]
+
+
+def test_representative_is_the_nearest_covered_point_to_the_mean():
+    from clothlab.analysis.lsr.roadmap import _representative
+
+    # two members 4 apart with ε = 1: the mean (2, 0) is not covered; the nearest covered
+    # point lies on the first member's ball, 1 from it towards the mean
+    members = np.array([[0.0, 0.0], [4.0, 0.0]])
+    assert np.allclose(_representative(members, 1.0, "cityblock"), [1.0, 0.0])
+    assert np.allclose(_representative(members, 2.0, "cityblock"), [2.0, 0.0])
+    # a single member (ε = 0) is its own representative
+    assert np.allclose(_representative(members[1:], 0.0, "cityblock"), [4.0, 0.0])
+    # the nodes a hold-out encoding is matched to are measured from those points
+    toy = toy_pairs()
+    rm = build(toy, tau=1.5)
+    for v in range(rm.n_nodes):
+        assert rm.covering(rm.node_z[v])[0, v]
+        assert rm.nearest_nodes(rm.z[rm.members(v)].mean(axis=0), 1)[0] == v
 
 
 def test_node_of_and_covered_region():
@@ -125,6 +148,8 @@ def test_json_round_trip_is_exact_and_read_only():
     assert back.cfg == rm.cfg and back.n_edges == rm.n_edges
     assert np.array_equal(back.z, rm.z) and np.array_equal(back.labels, rm.labels)
     assert np.array_equal(back.epsilons, rm.epsilons)
+    assert np.array_equal(back.node_z, rm.node_z)
+    assert np.array_equal(back.representatives, rm.representatives)
     for a, b in zip(back.edges, rm.edges, strict=True):
         assert (a.source, a.target, a.count) == (b.source, b.target, b.count)
         assert np.array_equal(a.actions, b.actions)
@@ -133,6 +158,13 @@ def test_json_round_trip_is_exact_and_read_only():
         rm.z[0, 0] = 1.0
     with pytest.raises(LsrError):
         LatentRoadmap.from_json('{"format": "other"}')
+    # a roadmap written before representative encodings were stored: its member points
+    import json
+
+    old = json.loads(rm.to_json())
+    del old["node_z"]
+    back = LatentRoadmap.from_json(json.dumps(old))
+    assert np.array_equal(back.node_z, rm.z[rm.representatives])
 
 
 def test_bad_input_is_refused():

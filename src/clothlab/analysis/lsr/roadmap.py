@@ -10,9 +10,11 @@ other appearance). Point ``i`` is ``z1[i]``, point ``N + i`` is ``z2[i]``.
   (points of one cluster have cophenetic distance ≤ τ). Cluster ε = mean + population std of
   its pairwise member distances (0 for one point); its *covered region* is the union of the
   ε-balls around its members.
-- Phase 3: a node per cluster, represented by the member nearest the cluster mean; an edge
-  between clusters when an action pair has one point in each, storing its support (number of
-  pairs) and the pairs' actions per travel direction.
+- Phase 3: a node per cluster, represented by the point of its covered region nearest the
+  cluster mean (Algorithm 2, line 3.4): the mean itself when it lies in the region (within ε of
+  a member), else the point at distance ε from the nearest member on the segment towards the
+  mean; an edge between clusters when an action pair has one point in each, storing its
+  support (number of pairs) and the pairs' actions per travel direction.
 - Pruning (optional): clusters with < ``min_members`` points are dropped (label -1, they cover
   nothing), then edges with < ``min_edge_count`` supporting pairs. Nodes are numbered in order
   of their smallest point index.
@@ -148,19 +150,30 @@ class LatentRoadmap:
     labels: np.ndarray
     """(2N,) node of each point, -1 for points of pruned clusters."""
     representatives: np.ndarray
-    """(V,) point index of each node's representative."""
+    """(V,) point index of the member nearest to each node's representative encoding."""
     epsilons: np.ndarray
     """(V,) ε of each node's covered region (latent units)."""
     edges: tuple[RoadmapEdge, ...]
     """Edges, sorted by (source, target)."""
     action_dim: int = 0
     """k, the length of an action (0 when built without actions)."""
+    node_points: np.ndarray | None = None
+    """(V, d) representative encoding of each node (Algorithm 2, line 3.4); None: the member
+    points ``z[representatives]`` (roadmaps written before this field existed)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "z", _frozen(self.z, ndim=2))
         object.__setattr__(self, "labels", _frozen(self.labels, dtype=int))
         object.__setattr__(self, "representatives", _frozen(self.representatives, dtype=int))
         object.__setattr__(self, "epsilons", _frozen(self.epsilons))
+        if self.node_points is not None:
+            pts = _frozen(self.node_points, ndim=2).reshape(-1, self.z.shape[1])
+            if pts.shape[0] != self.representatives.size:
+                raise ConfigError(
+                    f"need one representative encoding per node ({self.representatives.size}), "
+                    f"got {pts.shape[0]}"
+                )
+            object.__setattr__(self, "node_points", pts)
 
     @property
     def directed(self) -> bool:
@@ -179,7 +192,9 @@ class LatentRoadmap:
 
     @property
     def node_z(self) -> np.ndarray:
-        """(V, d) representative encodings of the nodes."""
+        """(V, d) representative encodings of the nodes (:attr:`node_points`)."""
+        if self.node_points is not None:
+            return self.node_points
         return self.z[self.representatives]
 
     def members(self, node: int) -> np.ndarray:
@@ -277,6 +292,7 @@ class LatentRoadmap:
                 "labels": self.labels.tolist(),
                 "representatives": self.representatives.tolist(),
                 "epsilons": self.epsilons.tolist(),
+                "node_z": self.node_z.tolist(),
                 "edges": [
                     [e.source, e.target, e.count, e.actions.tolist(), e.reverse_actions.tolist()]
                     for e in self.edges
@@ -309,6 +325,7 @@ class LatentRoadmap:
             epsilons=data["epsilons"],
             edges=edges,
             action_dim=k,
+            node_points=data.get("node_z"),
         )
 
 
@@ -356,14 +373,16 @@ def build_roadmap(
     )
     reps = np.zeros(part.n_nodes, dtype=int)
     eps = np.zeros(part.n_nodes)
+    node_points = np.zeros((part.n_nodes, pairs.z.shape[1]))
     for node in range(part.n_nodes):
         members = np.flatnonzero(part.labels == node)
         zc = pairs.z[members]
-        centre = zc.mean(axis=0, keepdims=True)
-        reps[node] = members[int(np.argmin(cdist(centre, zc, cfg.scipy_metric)[0]))]
         if members.size > 1:
             dist = pdist(zc, cfg.scipy_metric)
             eps[node] = float(dist.mean() + dist.std())
+        node_points[node] = _representative(zc, eps[node], cfg.scipy_metric)
+        near = cdist(node_points[node : node + 1], zc, cfg.scipy_metric)[0]
+        reps[node] = members[int(np.argmin(near))]
     edges = []
     ends_a = part.labels[pairs.source]
     for row, (s, t) in enumerate(part.edges):
@@ -386,4 +405,31 @@ def build_roadmap(
         epsilons=eps,
         edges=tuple(edges),
         action_dim=int(pairs.u.shape[1]),
+        node_points=node_points,
     )
+
+
+def _representative(members: np.ndarray, eps: float, metric: str) -> np.ndarray:
+    """Algorithm 2, line 3.4: the point of the covered region nearest the cluster mean.
+
+    The covered region is the union of the ε-balls around ``members`` (m, d). If the mean lies
+    in it, it is its own nearest point; otherwise the nearest point lies on the ball of the
+    nearest member m*, on the segment from the mean towards m*, at distance ε from m* (for any
+    norm the distance from a point c to a ball is ‖c − m*‖ − ε, reached along that segment).
+
+    Args:
+        members: The cluster's encodings.
+        eps: Its ε (0: the region is the members themselves).
+        metric: scipy metric name.
+
+    Returns:
+        The (d,) representative encoding.
+    """
+    from scipy.spatial.distance import cdist
+
+    centre = members.mean(axis=0)
+    dist = cdist(centre[None], members, metric)[0]
+    k = int(np.argmin(dist))
+    if dist[k] <= eps:
+        return centre
+    return centre + (1.0 - eps / dist[k]) * (members[k] - centre)
