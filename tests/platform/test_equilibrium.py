@@ -137,3 +137,58 @@ def test_a_reused_factorisation_is_refreshed_when_the_free_set_changed(hung_towe
     reused = solver._newton_step(x, r, second, False, damping, 0.01)  # asks to reuse
     fresh = EquilibriumSolver(w)._newton_step(x, r, second, True, damping, 0.01)
     assert np.allclose(reused, fresh, atol=1e-12)
+
+
+def test_contact_states_are_not_refined_from_a_pass_that_failed(hung_towel, monkeypatch):
+    """Supports slide or lift by their reactions, which a pass left far from closing does not
+    give: the solve stops after it (not converged) instead of re-solving with supports let go."""
+    w = hung_towel.world
+    left, right = hung_towel.held
+    x = w.positions()
+    x[:, :2] -= x[:, :2].mean(axis=0)  # over the table's middle ...
+    x[:, 2] = np.minimum(x[:, 2], w.cfg.table.height_m + 0.002)  # ... its low part on it
+    solver = EquilibriumSolver(w)
+    assert solver.supported(x).size > 10
+    calls = []
+
+    def failed_pass(x, fixed, external, reuse):
+        calls.append(fixed.copy())
+        r = np.zeros_like(x)
+        r[~fixed[:, 0], 2] = -1.0  # a coherent residual the pass left open
+        return x, r, solver.cfg.iterations, 100.0 * solver._weight_N
+
+    def refine(*args):
+        raise AssertionError("contact states refined from a failed pass")
+
+    monkeypatch.setattr(solver, "_converge", failed_pass)
+    monkeypatch.setattr(solver, "_slide", refine)
+    eq = solver.solve({"left": [left], "right": [right]}, positions=x)
+    assert len(calls) == 1 and not eq.converged
+    assert eq.forces_N["support"].shape == (3,)
+
+
+def test_a_change_of_damping_alone_refactors_the_last_stiffness(hung_towel, monkeypatch):
+    """Modified Newton: after a kept step only the damping changes, and the factorisation is
+    made from the stiffness already assembled; a refresh (after a rejected step) assembles anew
+    at the current positions."""
+    w = hung_towel.world
+    solver = EquilibriumSolver(w)
+    assembled = []
+    real = solver._stiffness
+
+    def counting(positions, project=False):
+        assembled.append(positions.copy())
+        return real(positions, project)
+
+    monkeypatch.setattr(solver, "_stiffness", counting)
+    x = w.positions()
+    r = solver.elastic_forces(x) + solver._weight
+    free = np.ones(3 * w.particle_count, bool)
+    free[:6] = False
+    floor = solver.cfg.proximal_rate_per_s**2
+    x2 = solver._newton_step(x, r, free, True, 9.0 * floor, 0.001)
+    assert len(assembled) == 1
+    solver._newton_step(x2, r, free, False, 3.0 * floor, 0.001)  # kept step: damping only
+    assert len(assembled) == 1 and solver._lu_damping == 3.0 * floor
+    solver._newton_step(x2, r, free, True, 3.0 * floor, 0.001)  # refresh after a rejection
+    assert len(assembled) == 2 and np.array_equal(assembled[1], x2)

@@ -376,8 +376,13 @@ class EquilibriumSolver:
         self._groups_now, self._settled_last = groups, True
         for _ in range(passes):
             x, r, it, balance = self._converge(x, fixed, external + friction, reuse)
-            if contact_n and balance > 10.0 * self.cfg.balance_tolerance * self._weight_N:
-                break  # contact states are refined from a nearly converged pass only
+            if balance > 10.0 * self.cfg.balance_tolerance * self._weight_N:
+                # contact states (the supports' stick, slide and lift, the head's let-go) are
+                # refined from a nearly converged pass only: the reactions of a pass that failed
+                # are not the contact loads. Measured on the towel trial's first 3 s: 43 % of
+                # the Newton steps went to passes after a first pass left open 10× the
+                # tolerance, which had let go of most supports; 6 of those 53 passes closed.
+                break
             slid = bool(len(sup)) and self._slide(sup, r, fixed, friction)
             if not self._let_go(groups, contact_n, r, fixed) and not slid:
                 break
@@ -596,7 +601,11 @@ class EquilibriumSolver:
         # last factorisation (measured: a dressing trial crashed on a size mismatch there)
         stale = self._lu_free is None or not np.array_equal(self._lu_free, free)
         if refactor or stale or self._lu_damping != damping:
-            jac = self.stiffness(x)[free][:, free]
+            # a change of damping alone refactors the last assembled stiffness (a modified
+            # Newton step; the acceptance test keeps it honest, and a rejected one is retried
+            # with a fresh stiffness): an assembly costs about ten factorisations
+            fresh = refactor or stale or self._jac is None or self._jac[2] != self.cfg.projected
+            jac = (self.stiffness(x) if fresh else self._jac[1])[free][:, free]
             mass = np.repeat(self.world.masses, 3)[free] * damping
             self._lu, self._lu_damping = _factor(-jac + sparse.diags(mass)), damping
             self._lu_free = free.copy()

@@ -164,7 +164,7 @@ def _project_blocks(cols: np.ndarray) -> np.ndarray:
     jac = cols.transpose(0, 1, 4, 2, 3).reshape(n, 3 * k, 3 * k).astype(np.float64)
     hess = -0.5 * (jac + jac.transpose(0, 2, 1))  # energy Hessian, symmetrised
     lam, vec = np.linalg.eigh(hess)
-    hess = np.einsum("eij,ej,ekj->eik", vec, np.maximum(lam, 0.0), vec)
+    hess = (vec * np.maximum(lam, 0.0)[:, None, :]) @ vec.transpose(0, 2, 1)  # 4× einsum
     return (-hess).reshape(n, k, 3, k, 3).transpose(0, 1, 3, 4, 2)
 
 
