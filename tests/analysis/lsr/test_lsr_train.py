@@ -78,3 +78,26 @@ def test_clear_errors(data_dir, tmp_path):
     if not torch.cuda.is_available():
         with pytest.raises(ConfigError, match="no CUDA"):
             train_mapping(data_dir, _cfg(device="cuda"), tmp_path / "r", progress=False)
+
+
+def test_a_run_whose_losses_become_nan_stops_with_a_clear_error(data_dir, tmp_path, monkeypatch):
+    """Measured on the GPU: a paper-preset run's KL reached 7e33 in its first epoch and its
+    losses stayed NaN for 400 more epochs; a run must stop at the first non-finite epoch."""
+    from clothlab.analysis.lsr.train import TrainingDivergedError
+
+    calls, real = [], train_mod._epoch
+
+    def diverging(*args, **kwargs):
+        row = real(*args, **kwargs)
+        calls.append(1)
+        if len(calls) == 2:
+            row = row | {"loss": float("nan"), "kl": float("inf")}
+        return row
+
+    monkeypatch.setattr(train_mod, "_epoch", diverging)
+    with pytest.raises(TrainingDivergedError, match=r"diverged in epoch 2.*learning rate"):
+        train_mapping(data_dir, _cfg(epochs=4), tmp_path / "run", progress=False)
+    assert len(calls) == 2  # stopped there
+    info = json.loads((tmp_path / "run" / "model.json").read_text())
+    assert not info["finished"] and info["epochs_done"] == 2
+    assert not (tmp_path / "run" / "model.pt").exists()

@@ -37,12 +37,24 @@ from clothlab.analysis.lsr.losses import (
 )
 from clothlab.analysis.lsr.models import VAECfg, build_mapping_model, parameter_count
 from clothlab.analysis.torch_threads import torch_threads
-from clothlab.errors import ConfigError
+from clothlab.errors import ClothlabError, ConfigError
 
-__all__ = ["RUN_FORMAT", "MappingRun", "decode", "encode", "load_run", "train_mapping"]
+__all__ = [
+    "RUN_FORMAT",
+    "MappingRun",
+    "TrainingDivergedError",
+    "decode",
+    "encode",
+    "load_run",
+    "train_mapping",
+]
 
 RUN_FORMAT = "clothlab-lsr-mapping"
 """Value of ``model.json``'s ``format`` field."""
+
+
+class TrainingDivergedError(ClothlabError, RuntimeError):
+    """The losses became NaN or infinite: the run stops (its model.json shows where)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,6 +229,15 @@ def train_mapping(
             t0 = time.perf_counter()
             row = _epoch(model, opt, data, x_all, cfg, epoch, dm, device)
             seconds += time.perf_counter() - t0
+            if not all(np.isfinite(row[k]) for k in ("loss", "recon", "kl", "action")):
+                history.append(row)
+                record(done=False)  # model.json shows the losses up to the failure
+                raise TrainingDivergedError(
+                    f"LSR training diverged in epoch {epoch + 1} (loss {row['loss']:.3g}, KL "
+                    f"{row['kl']:.3g}); {out / 'model.json'} has the losses, {ckpt_path.name} "
+                    f"the last checkpoint before it. Lower the learning rate (now {cfg.lr:g}) or "
+                    "use the smaller model preset"
+                )
             dm = row["dm"]
             history.append(row)
             bar.set_postfix(loss=f"{row['loss']:.3g}", dm=f"{dm:.2f}")
