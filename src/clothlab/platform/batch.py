@@ -88,6 +88,10 @@ class ClothBatch(ClothWorld):
         self.robots = self.world_robots[0]
         return model
 
+    def _gated_ok(self) -> bool:
+        """Never: the worlds' cloths overlap in space, so a gate would see them near."""
+        return False
+
     # --- whole-batch reading ----------------------------------------------------------------
     @property
     def particle_count(self) -> int:

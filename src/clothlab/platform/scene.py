@@ -23,6 +23,13 @@ class SolverCfg:
 
     self_contact: bool = False
     """Cloth–cloth contact (needed for folded and crumpled cloth; costs about 2×)."""
+    self_contact_gated: bool = False
+    """With ``self_contact``: step without it in frames where no two parts of the cloth are near
+    each other (:mod:`clothlab.platform.contact_gate`), with it in the others and
+    ``self_contact_hold_s`` after. About 2× cheaper a frame for a single layer on the CPU;
+    ignored by batched worlds, whose copies overlap in space."""
+    self_contact_hold_s: float = 0.1
+    """The gate stays open this long after the last near pair [s]."""
     self_contact_buffer_vertex: int = 64
     """Self-contact pairs kept per vertex (Newton's default 32 drops pairs in tight folds)."""
     self_contact_buffer_edge: int = 128
@@ -43,6 +50,7 @@ class SolverCfg:
         require_range("contact stiffness", self.contact_stiffness_n_m, 1.0, 1.0e8, "N/m")
         require_range("contact damping", self.contact_damping, 0.0, 1.0e3)
         require_range("air damping", self.air_damping_per_s, 0.0, 100.0, "1/s")
+        require_range("self-contact hold", self.self_contact_hold_s, 0.0, 10.0, "s")
 
 
 @dataclass(frozen=True)

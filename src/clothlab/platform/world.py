@@ -78,12 +78,14 @@ class ClothWorld:
         self.pipeline = newton.CollisionPipeline(self.model)
         self.contacts = self.pipeline.contacts()
         self.solver = self._build_solver()
+        self._gate, self._solver_free = self._build_gate()
+        self._active = self.solver
         from clothlab.platform.anchors import AnchorSlots
 
         self.anchors = AnchorSlots(min(anchor_capacity, self.particle_count), self.device)
         self._flags = self.model.particle_flags.numpy().copy()
         self._masses = self.model.particle_mass.numpy().astype(np.float64)
-        self._graph = None
+        self._graphs: dict[bool, object] = {}  # captured frame per self-contact state
         self._joint_q = self.model.joint_q.numpy().copy()
         self._joint_q_prev = self._joint_q.copy()
         self._robots_dirty = bool(self.robots)
@@ -195,12 +197,12 @@ class ClothWorld:
         for n, p in enumerate(positions):
             builder.particle_q[start + n] = self._wp.vec3(*p)
 
-    def _build_solver(self):
+    def _build_solver(self, self_contact: bool | None = None):
         s, r, mat = self.cfg.solver, self.cfg.resolution, self.cfg.resolved_material
         kwargs = {"iterations": r.iterations}
         if self.cfg.team is not None:
             kwargs["integrate_with_external_rigid_solver"] = True
-        if s.self_contact:
+        if s.self_contact if self_contact is None else self_contact:
             kwargs.update(
                 particle_enable_self_contact=True,
                 particle_self_contact_margin=mat.thickness_m,
@@ -209,6 +211,26 @@ class ClothWorld:
                 particle_edge_contact_buffer_size=s.self_contact_buffer_edge,
             )
         return self._newton.solvers.SolverVBD(self.model, **kwargs)
+
+    def _build_gate(self):
+        """The self-contact gate and the solver without self-contact, if the scene gates it."""
+        s = self.cfg.solver
+        if not (s.self_contact and s.self_contact_gated and self._gated_ok()):
+            return None, None
+        from clothlab.platform.contact_gate import ContactGate
+
+        query = 1.5 * self.cfg.resolved_material.thickness_m  # margin + gap (see above)
+        hold = round(s.self_contact_hold_s / self.clock.frame_dt_s)
+        return ContactGate.for_mesh(self.mesh, query, hold), self._build_solver(self_contact=False)
+
+    def _gated_ok(self) -> bool:
+        """Whether this world may gate self-contact (a batch of overlapping copies may not)."""
+        return True
+
+    @property
+    def self_contact_active(self) -> bool:
+        """Whether the last frame stepped with self-contact."""
+        return self._active is self.solver and self.cfg.solver.self_contact
 
     # --- reading ----------------------------------------------------------------------------
     @property
@@ -340,10 +362,14 @@ class ClothWorld:
             self._robots_dirty = True  # no new command: the robots stopped, zero velocity
         self._update_robots()
         self._commanded = False
+        contact = True
+        if self._gate is not None:
+            contact = self._gate.update(self.state_0.particle_q.numpy())
+            self._active = self.solver if contact else self._solver_free
         if self.cfg.solver.graph_capture:
-            if self._graph is None:
-                self._graph = self._capture()
-            self._wp.capture_launch(self._graph)
+            if contact not in self._graphs:
+                self._graphs[contact] = self._capture()
+            self._wp.capture_launch(self._graphs[contact])
         else:
             self._simulate_frame()
         self.anchors.hold()
@@ -382,7 +408,7 @@ class ClothWorld:
                     device=self.device,
                 )
             self.pipeline.collide(s0, self.contacts)
-            self.solver.step(s0, s1, self.control, self.contacts, dt)
+            self._active.step(s0, s1, self.control, self.contacts, dt)
             s0, s1 = s1, s0
         if n % 2 == 1:
             # Keep state_0 as "current" at frame end without relying on Python-side swaps, which

@@ -145,7 +145,8 @@ def trial_scene(cfg: RunCfg, team: str):
         cloth=obj,
         resolution=get_resolution(cfg.preset),
         team=team,
-        solver=SolverCfg(self_contact=True),  # layers of a fold lie on each other
+        # layers of a fold lie on each other; a single layer steps without self-contact
+        solver=SolverCfg(self_contact=True, self_contact_gated=True),
         **extra,
     )
 

@@ -1,0 +1,97 @@
+"""When does a cloth need self-contact? Two parts of it near each other in space.
+
+VBD's self-contact costs most of a frame on the CPU even where nothing touches: it queries every
+vertex–triangle and edge–edge pair within its radius and truncates every move against them
+(docs/performance.md: 10–12 ms a frame of the coarse towel with it, 5.5 ms without). A single
+layer lying or hanging needs none of it. :class:`ContactGate` says, frame by frame, whether any
+two vertices that are far apart *along the mesh* (more than ``hops`` edges) have come within
+``distance_m`` of each other *in space*: a fold closing, layers touching, a hanging cloth
+swinging onto itself. Neighbours on the mesh are always near in space, so they do not count.
+
+The distance must cover what self-contact itself would see before the next check: a vertex can
+touch a triangle whose corners are a whole edge away, and the cloth moves during a frame. So
+``distance_m`` defaults to the longest rest edge plus twice the contact query radius plus 1 cm,
+and ``hops`` to 1.5 × that distance in mean edge lengths. A gate that opened stays open for
+``hold_frames`` after the last near pair (no flicker while layers slide).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from clothlab.errors import ConfigError
+
+
+def mesh_edges(faces: np.ndarray) -> np.ndarray:
+    """Unique undirected edges ``(E, 2)`` of a triangle mesh."""
+    e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    return np.unique(np.sort(e, axis=1), axis=0)
+
+
+def gate_distance_m(rest_uv: np.ndarray, faces: np.ndarray, query_radius_m: float) -> float:
+    """The default gate distance: longest rest edge + 2 × the query radius + 1 cm [m]."""
+    e = mesh_edges(faces)
+    longest = float(np.linalg.norm(rest_uv[e[:, 0]] - rest_uv[e[:, 1]], axis=1).max())
+    return longest + 2.0 * query_radius_m + 0.01
+
+
+class ContactGate:
+    """Frame-by-frame test for cloth parts near each other (see the module docstring).
+
+    Args:
+        faces: ``(F, 3)`` triangles.
+        n: Vertex count.
+        distance_m: Two vertices closer than this in space are near [m].
+        hops: ... unless they are at most this many mesh edges apart.
+        hold_frames: The gate stays open this many frames after the last near pair.
+    """
+
+    def __init__(self, faces: np.ndarray, n: int, distance_m: float, hops: int, hold_frames: int):
+        from scipy import sparse
+
+        if distance_m <= 0.0 or hops < 1 or hold_frames < 0:
+            raise ConfigError(
+                f"contact gate: distance {distance_m} m must be > 0, hops {hops} >= 1 and hold "
+                f"{hold_frames} frames >= 0"
+            )
+        self.distance_m, self.hops, self.hold_frames = float(distance_m), int(hops), hold_frames
+        e = mesh_edges(np.asarray(faces, dtype=np.int64))
+        adj = sparse.coo_matrix((np.ones(len(e), bool), (e[:, 0], e[:, 1])), shape=(n, n))
+        adj = (adj + adj.T + sparse.identity(n, dtype=bool, format="coo")).tocsr().astype(bool)
+        reach = adj
+        for _ in range(self.hops - 1):
+            reach = (reach @ adj).astype(bool)
+        self._reach = reach.tocsr()
+        self._open_for = 0
+        self.near_pairs = 0
+        """Near pairs found by the last :meth:`update`."""
+
+    @classmethod
+    def for_mesh(cls, mesh, query_radius_m: float, hold_frames: int) -> ContactGate:
+        """The gate with the default distance and hops for ``mesh`` (a ``ClothMesh``)."""
+        d = gate_distance_m(mesh.rest_uv, mesh.faces, query_radius_m)
+        e = mesh_edges(mesh.faces)
+        mean = float(np.linalg.norm(mesh.rest_uv[e[:, 0]] - mesh.rest_uv[e[:, 1]], axis=1).mean())
+        return cls(mesh.faces, mesh.vertex_count, d, max(2, math.ceil(1.5 * d / mean)), hold_frames)
+
+    def near(self, positions: np.ndarray) -> int:
+        """Number of vertex pairs within the distance in space but more than ``hops`` apart."""
+        from scipy.spatial import cKDTree
+
+        pairs = cKDTree(positions).query_pairs(self.distance_m, output_type="ndarray")
+        if not len(pairs):
+            return 0
+        close_on_mesh = np.asarray(self._reach[pairs[:, 0], pairs[:, 1]]).ravel()
+        return int((~close_on_mesh).sum())
+
+    def update(self, positions: np.ndarray) -> bool:
+        """Is self-contact needed for the next frame, the cloth being at ``positions``?"""
+        self.near_pairs = self.near(positions)
+        if self.near_pairs:
+            self._open_for = self.hold_frames
+            return True
+        held = self._open_for > 0
+        self._open_for = max(self._open_for - 1, 0)
+        return held
