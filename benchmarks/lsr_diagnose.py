@@ -252,15 +252,14 @@ def main() -> None:
 
     # --- counterfactuals: judge with majority states / perfect node assignment -------------
     maj_of = {tuple(roadmap.node_z[v]): maj[v] for v in range(roadmap.n_nodes)}
-    alt = path_scores(
-        roadmap,
-        z_hold,
-        h_states,
-        is_valid_transition,
-        lambda z: maj_of[tuple(z)],
-        n_pairs=args.pairs,
-        seed=args.seed,
-    )
+
+    def judged_by_majority(rm):
+        """% any etc. of roadmap ``rm``, each node read as its majority state."""
+        state = lambda z: maj_of[tuple(z)]  # noqa: E731
+        return path_scores(rm, z_hold, h_states, is_valid_transition, state,
+                           n_pairs=args.pairs, seed=args.seed)  # fmt: skip
+
+    alt = judged_by_majority(roadmap)
     print(
         f"\n[what-if] σ := majority state of the node instead of the decoded image: "
         f"% any {alt.pct_any:.1f}, % all {alt.pct_all:.1f}, % trans {alt.pct_trans:.1f}"
@@ -270,15 +269,7 @@ def main() -> None:
         roadmap, edges=tuple(e for e, ok in zip(roadmap.edges, legal, strict=True) if ok)
     )
     pruned.__dict__.pop("graph", None)
-    alt2 = path_scores(
-        pruned,
-        z_hold,
-        h_states,
-        is_valid_transition,
-        lambda z: maj_of[tuple(z)],
-        n_pairs=args.pairs,
-        seed=args.seed,
-    )
+    alt2 = judged_by_majority(pruned)
     print(
         f"[what-if] and the {roadmap.n_edges - pruned.n_edges} illegal edges removed (oracle): "
         f"% any {alt2.pct_any:.1f}, % all {alt2.pct_all:.1f}, % trans {alt2.pct_trans:.1f}, "
