@@ -8,8 +8,9 @@ IK, sensors, recording, pictures); then each segment's outcome (phases, measurem
 wrist forces and their converged fraction). Writes the timings and the outcome to JSON.
 
 Usage: ``python benchmarks/trial_phases.py [--task towel --start pg2 --object towel-big
---strategy towel-fold --preset coarse] [--out FILE]``. Run it on an idle core: the figures are
-wall times.
+--strategy towel-fold --preset coarse] [--head sh|bh] [--out FILE]``; the dressing trial:
+``--task dressing --object hm-s --strategy dressing --head sh``. Run it on an idle core: the
+figures are wall times.
 """
 
 from __future__ import annotations
@@ -26,7 +27,9 @@ import numpy as np
 RESULTS = Path(__file__).parent / "results"
 
 
-def timed_trial(task: str, start: str, obj: str, strategy: str, preset: str) -> dict:
+def timed_trial(
+    task: str, start: str, obj: str, strategy: str, preset: str, head: str | None = None
+) -> dict:
     """Run the trial with its frames and solves timed; the timings and the whole wall time."""
     from clothlab.platform import equilibrium, world
     from clothlab.protocols.runner import RunCfg, run_subtask
@@ -48,7 +51,7 @@ def timed_trial(task: str, start: str, obj: str, strategy: str, preset: str) -> 
     world.ClothWorld.step_frame = timed_step
     equilibrium.EquilibriumSolver.solve = timed_solve
     try:
-        cfg = RunCfg(task, start, obj, strategy, trials=1, preset=preset)
+        cfg = RunCfg(task, start, obj, strategy, trials=1, preset=preset, head=head)
         t0 = time.perf_counter()
         with tempfile.TemporaryDirectory() as tmp:
             run_subtask(cfg, Path(tmp) / "run")
@@ -56,7 +59,8 @@ def timed_trial(task: str, start: str, obj: str, strategy: str, preset: str) -> 
             result = json.loads((Path(tmp) / "run/trials/trial_01/result.json").read_text())
     finally:
         world.ClothWorld.step_frame, equilibrium.EquilibriumSolver.solve = step, solve
-    trial = {"task": task, "start": start, "object": obj, "strategy": strategy, "preset": preset}
+    trial = {"task": task, "start": start, "object": obj, "strategy": strategy, "preset": preset,
+             "head": head}  # fmt: skip
     outcome = [{k: seg[k] for k in ("phases", "success", "measurements", "forces", "notes")}
                for seg in result["segments"]]  # fmt: skip
     return {"trial": trial, "wall_s": wall, "outcome": outcome, "frames": frames,
@@ -89,11 +93,12 @@ def main() -> None:
     ap.add_argument("--object", default="towel-big")
     ap.add_argument("--strategy", default="towel-fold")
     ap.add_argument("--preset", default="coarse")
+    ap.add_argument("--head", choices=("sh", "bh"), help="Task 3: the head size")
     ap.add_argument("--out", type=Path, help="results file")
     a = ap.parse_args()
     from clothlab.platform.provenance import provenance
 
-    row = timed_trial(a.task, a.start, a.object, a.strategy, a.preset)
+    row = timed_trial(a.task, a.start, a.object, a.strategy, a.preset, a.head)
     row["provenance"] = provenance()
     print("\n".join(table(row)))
     for k, seg in enumerate(row["outcome"]):
