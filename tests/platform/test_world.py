@@ -60,3 +60,32 @@ def test_initial_positions_must_match_the_mesh():
     mesh = cloth_mesh(scene)
     with pytest.raises(ConfigError, match="initial positions"):
         ClothWorld(scene, mesh, np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize("gated", [False, True])
+def test_a_captured_frame_advances_the_cloth_one_frame_as_an_uncaptured_one(gated):
+    """The graph capture runs one warm-up frame first; its physics must be undone (it used to
+    advance a world's first frame twice, and a gated world's again when its second solver was
+    first captured: here the far half is laid back over the near one after three frames)."""
+    from clothlab.platform.scene import SolverCfg
+
+    def run(capture: bool) -> np.ndarray:
+        solver = SolverCfg(self_contact=gated, self_contact_gated=gated, graph_capture=capture)
+        scene = SceneCfg(cloth=get_object("towel-small"), solver=solver)
+        mesh = cloth_mesh(scene)
+        flat = np.c_[mesh.rest_uv, np.full(mesh.vertex_count, 1.2)]
+        w = ClothWorld(scene, mesh, flat)
+        w.anchor("corner", [0])
+        for k in range(3):
+            w.move_anchor("corner", flat[[0]] + [0.0, 0.0, 0.01 * (k + 1)])
+            w.step_frame()
+        if gated:
+            x = w.positions()
+            top = mesh.rest_uv[:, 1] > 0
+            x[top, 1], x[top, 2] = -x[top, 1], x[top, 2] + 0.01
+            w.state_0.particle_q.assign(x.astype(np.float32))
+            w.step_frames(2)
+            assert w.self_contact_active
+        return w.positions()
+
+    assert np.abs(run(True) - run(False)).max() < 1e-6

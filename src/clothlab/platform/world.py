@@ -383,8 +383,19 @@ class ClothWorld:
 
     def _capture(self):
         wp = self._wp
-        # Run one frame uncaptured first: it compiles kernels and allocates lazy buffers.
+        # Run one frame uncaptured first: it compiles kernels and allocates lazy buffers. Its
+        # physics is undone (measured: without this, the first frame of a world, and the first
+        # of each gated solver, advanced the cloth two frames in one).
+        arrays = [
+            getattr(st, name)
+            for st in (self.state_0, self.state_1)
+            for name in ("particle_q", "particle_qd", "body_q", "body_qd")
+            if getattr(st, name, None) is not None
+        ]
+        saved = [wp.clone(a) for a in arrays]
         self._simulate_frame()
+        for a, b in zip(arrays, saved, strict=True):
+            wp.copy(a, b)
         with wp.ScopedCapture(device=self.device) as capture:
             self._simulate_frame()
         return capture.graph
