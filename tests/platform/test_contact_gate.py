@@ -38,7 +38,7 @@ def test_flat_and_hanging_cloth_is_not_near_itself_a_folded_one_is():
 def test_the_gate_distance_covers_an_edge_and_the_query_radius():
     mesh = rectangle_mesh(0.5, 0.3, 12)
     cell = 0.5 / 12
-    d = gate_distance_m(mesh.rest_uv, mesh.faces, 0.006)
+    d = gate_distance_m(mesh, 0.006)
     assert d >= np.hypot(cell, 0.3 / round(0.3 / cell)) + 0.012
 
 
@@ -50,7 +50,7 @@ def test_an_open_gate_holds_open_then_closes():
     assert gate.update(folded)
     assert [gate.update(flat) for _ in range(4)] == [True, True, True, False]
     with pytest.raises(ConfigError):
-        ContactGate(mesh.faces, mesh.vertex_count, 0.0, 3, 0)
+        ContactGate(mesh.edges(), mesh.vertex_count, 0.0, 3, 0)
 
 
 @pytest.fixture(scope="module")

@@ -24,31 +24,29 @@ import numpy as np
 from clothlab.errors import ConfigError
 
 
-def mesh_edges(faces: np.ndarray) -> np.ndarray:
-    """Unique undirected edges ``(E, 2)`` of a triangle mesh."""
-    e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
-    return np.unique(np.sort(e, axis=1), axis=0)
+def _edge_lengths(mesh) -> tuple[np.ndarray, np.ndarray]:
+    """A ``ClothMesh``'s unique edges ``(E, 2)`` and their rest lengths ``(E,)`` [m]."""
+    e = mesh.edges()
+    return e, np.linalg.norm(mesh.rest_uv[e[:, 0]] - mesh.rest_uv[e[:, 1]], axis=1)
 
 
-def gate_distance_m(rest_uv: np.ndarray, faces: np.ndarray, query_radius_m: float) -> float:
+def gate_distance_m(mesh, query_radius_m: float) -> float:
     """The default gate distance: longest rest edge + 2 × the query radius + 1 cm [m]."""
-    e = mesh_edges(faces)
-    longest = float(np.linalg.norm(rest_uv[e[:, 0]] - rest_uv[e[:, 1]], axis=1).max())
-    return longest + 2.0 * query_radius_m + 0.01
+    return float(_edge_lengths(mesh)[1].max()) + 2.0 * query_radius_m + 0.01
 
 
 class ContactGate:
     """Frame-by-frame test for cloth parts near each other (see the module docstring).
 
     Args:
-        faces: ``(F, 3)`` triangles.
+        edges: ``(E, 2)`` mesh edges (``ClothMesh.edges()``).
         n: Vertex count.
         distance_m: Two vertices closer than this in space are near [m].
         hops: ... unless they are at most this many mesh edges apart.
         hold_frames: The gate stays open this many frames after the last near pair.
     """
 
-    def __init__(self, faces: np.ndarray, n: int, distance_m: float, hops: int, hold_frames: int):
+    def __init__(self, edges: np.ndarray, n: int, distance_m: float, hops: int, hold_frames: int):
         from scipy import sparse
 
         if distance_m <= 0.0 or hops < 1 or hold_frames < 0:
@@ -57,7 +55,7 @@ class ContactGate:
                 f"{hold_frames} frames >= 0"
             )
         self.distance_m, self.hops, self.hold_frames = float(distance_m), int(hops), hold_frames
-        e = mesh_edges(np.asarray(faces, dtype=np.int64))
+        e = np.asarray(edges, dtype=np.int64)
         adj = sparse.coo_matrix((np.ones(len(e), bool), (e[:, 0], e[:, 1])), shape=(n, n))
         adj = (adj + adj.T + sparse.identity(n, dtype=bool, format="coo")).tocsr().astype(bool)
         reach = adj
@@ -71,10 +69,10 @@ class ContactGate:
     @classmethod
     def for_mesh(cls, mesh, query_radius_m: float, hold_frames: int) -> ContactGate:
         """The gate with the default distance and hops for ``mesh`` (a ``ClothMesh``)."""
-        d = gate_distance_m(mesh.rest_uv, mesh.faces, query_radius_m)
-        e = mesh_edges(mesh.faces)
-        mean = float(np.linalg.norm(mesh.rest_uv[e[:, 0]] - mesh.rest_uv[e[:, 1]], axis=1).mean())
-        return cls(mesh.faces, mesh.vertex_count, d, max(2, math.ceil(1.5 * d / mean)), hold_frames)
+        edges, lengths = _edge_lengths(mesh)
+        d = gate_distance_m(mesh, query_radius_m)
+        hops = max(2, math.ceil(1.5 * d / float(lengths.mean())))
+        return cls(edges, mesh.vertex_count, d, hops, hold_frames)
 
     def near(self, positions: np.ndarray) -> int:
         """Number of vertex pairs within the distance in space but more than ``hops`` apart."""

@@ -198,15 +198,15 @@ class ClothWorld:
             builder.particle_q[start + n] = self._wp.vec3(*p)
 
     def _build_solver(self, self_contact: bool | None = None):
-        s, r, mat = self.cfg.solver, self.cfg.resolution, self.cfg.resolved_material
+        s, r = self.cfg.solver, self.cfg.resolution
         kwargs = {"iterations": r.iterations}
         if self.cfg.team is not None:
             kwargs["integrate_with_external_rigid_solver"] = True
         if s.self_contact if self_contact is None else self_contact:
             kwargs.update(
                 particle_enable_self_contact=True,
-                particle_self_contact_margin=mat.thickness_m,
-                particle_self_contact_gap=0.5 * mat.thickness_m,
+                particle_self_contact_margin=self._contact_margin_m,
+                particle_self_contact_gap=self._contact_gap_m,
                 particle_vertex_contact_buffer_size=s.self_contact_buffer_vertex,
                 particle_edge_contact_buffer_size=s.self_contact_buffer_edge,
             )
@@ -219,9 +219,19 @@ class ClothWorld:
             return None, None
         from clothlab.platform.contact_gate import ContactGate
 
-        query = 1.5 * self.cfg.resolved_material.thickness_m  # margin + gap (see above)
+        query = self._contact_margin_m + self._contact_gap_m  # VBD's detection radius
         hold = round(s.self_contact_hold_s / self.clock.frame_dt_s)
         return ContactGate.for_mesh(self.mesh, query, hold), self._build_solver(self_contact=False)
+
+    @property
+    def _contact_margin_m(self) -> float:
+        """Self-contact interaction distance: the cloth's thickness [m]."""
+        return self.cfg.resolved_material.thickness_m
+
+    @property
+    def _contact_gap_m(self) -> float:
+        """Self-contact detection slack beyond the margin: half the thickness [m]."""
+        return 0.5 * self.cfg.resolved_material.thickness_m
 
     def _gated_ok(self) -> bool:
         """Whether this world may gate self-contact (a batch of overlapping copies may not)."""
