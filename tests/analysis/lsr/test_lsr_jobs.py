@@ -113,8 +113,9 @@ def test_siamese_run_plans_with_training_images(run, tmp_path):
     build_job(tmp_path / "siam", tau=0.0, apn_epochs=5)
     opened = open_run(tmp_path / "siam")
     assert not opened.has_decoder
+    render_job("01|2|3", tmp_path / "s.png", image_size=32)  # its own: no other test's file
     render_job("0|12|3", tmp_path / "g.png", image_size=32)
-    plan_job(tmp_path / "siam", run / "s.png", tmp_path / "g.png", tmp_path / "plan")
+    plan_job(tmp_path / "siam", tmp_path / "s.png", tmp_path / "g.png", tmp_path / "plan")
     rec = json.loads((tmp_path / "plan" / "plan.json").read_text())
     assert rec["paths"] == [] or (tmp_path / "plan" / rec["paths"][0]["image"]).is_file()
     # the representative of node 0 is a training point, so its "decoded" image is that image

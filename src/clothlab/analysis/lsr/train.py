@@ -17,6 +17,7 @@ the checkpoint holds the RNG state, so a resumed run repeats an uninterrupted on
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -98,20 +99,25 @@ def _save(obj: Any, path: Path) -> None:
 
 
 def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
-    """One pass over the tuples; returns the mean losses and the distance extremes."""
+    """One pass over the tuples; returns the mean losses and the distance extremes.
+
+    The losses and distances stay on the device until the epoch ends (one synchronisation an
+    epoch, not five a batch); they are summed in float64, as the Python floats were before.
+    """
     import torch
 
     idx, flags = data.index_pairs, data.a
     order = np.random.default_rng([cfg.seed, epoch]).permutation(len(idx))
-    beta, sums, dists = (
-        beta_at(epoch, cfg),
-        {"loss": 0.0, "recon": 0.0, "kl": 0.0, "action": 0.0},
-        [],
-    )
+    beta, dists = beta_at(epoch, cfg), []
+    sums = {k: torch.zeros((), dtype=torch.float64, device=device)
+            for k in ("loss", "recon", "kl", "action")}  # fmt: skip
     model.train()
     for start in range(0, len(order), cfg.batch_size):
         b = order[start : start + cfg.batch_size]
-        x1, x2 = (x_all[idx[b, j]].to(device).float().div_(255.0) for j in (0, 1))
+        x1, x2 = (
+            x_all[torch.as_tensor(idx[b, j], device=x_all.device)].to(device).float().div_(255.0)
+            for j in (0, 1)
+        )
         a = torch.as_tensor(flags[b], dtype=torch.float32, device=device)
         out = model(torch.cat([x1, x2]))
         n = len(b)
@@ -123,11 +129,11 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
         terms["loss"].backward()
         opt.step()
         for k in sums:
-            sums[k] += float(terms[k].detach()) * n
-        dists.append(pair_distances(halves[0][1], halves[1][1], cfg.p).detach().cpu().numpy())
-    d = np.concatenate(dists)
+            sums[k] += terms[k].detach().double() * n
+        dists.append(pair_distances(halves[0][1], halves[1][1], cfg.p).detach())
+    d = torch.cat(dists).cpu().numpy()
     act, no = d[flags[order] == 1], d[flags[order] == 0]
-    row = {k: v / len(order) for k, v in sums.items()}
+    row = {k: float(v) / len(order) for k, v in sums.items()}
     row.update(
         epoch=epoch + 1,
         beta=beta,
@@ -136,6 +142,41 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
     )
     row["dm"] = update_dm(dm, epoch + 1, act, no, cfg)
     return row
+
+
+@contextlib.contextmanager
+def _cudnn_autotune(device):
+    """Let cuDNN pick the fastest convolution algorithms for the run's shapes (CUDA only).
+
+    The choice is timed on the card, so CUDA runs are not bitwise repeatable with it; CPU runs
+    are unaffected and stay so.
+    """
+    import torch
+
+    before = torch.backends.cudnn.benchmark
+    torch.backends.cudnn.benchmark = before or device.type == "cuda"
+    try:
+        yield
+    finally:
+        torch.backends.cudnn.benchmark = before
+
+
+def _images_on(device, images: np.ndarray):
+    """The dataset's uint8 images ``(n, 3, S, S)`` as a tensor, on a CUDA device if they fit.
+
+    On CUDA the whole set is moved once (a batch is then gathered on the card) when it takes
+    under a quarter of the free memory; else it stays in pinned host memory. Measured on an
+    H200 at 256 px (2500 tuples, cpu preset): about 6.5 s an epoch with the images on the host
+    and five synchronisations a batch, 5.6 s with the images on the card and one an epoch, 5.2 s
+    with cuDNN autotuning too (``benchmarks/results/lsr-gpu-256/README.md``).
+    """
+    import torch
+
+    x = torch.from_numpy(np.ascontiguousarray(images.transpose(0, 3, 1, 2)))  # uint8
+    if device.type != "cuda":
+        return x
+    free, _ = torch.cuda.mem_get_info(device)
+    return x.to(device) if x.numel() < free // 4 else x.pin_memory()
 
 
 def train_mapping(
@@ -182,7 +223,11 @@ def train_mapping(
         json.dumps(data.manifest["sha256"], sort_keys=True).encode()
     ).hexdigest()
     ckpt_path = out / "last.pt"
-    with torch.random.fork_rng(devices=[]), torch_threads(cfg.threads):
+    with (
+        torch.random.fork_rng(devices=[]),
+        torch_threads(cfg.threads),
+        _cudnn_autotune(device),
+    ):
         torch.manual_seed(cfg.seed)
         model = build_mapping_model(cfg.model).to(device)
         opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
@@ -200,7 +245,7 @@ def train_mapping(
             # (resuming a CUDA run failed: "RNG state must be a torch.ByteTensor")
             torch.set_rng_state(ck["rng"].cpu())
             start, dm, history, seconds = ck["epoch"], ck["dm"], ck["history"], ck["seconds"]
-        x_all = torch.from_numpy(np.ascontiguousarray(data.images.transpose(0, 3, 1, 2)))  # uint8
+        x_all = _images_on(device, data.images)
 
         def record(done: bool) -> dict[str, Any]:
             info = {
