@@ -136,8 +136,48 @@ def test_the_descent_keeps_the_centred_position_not_the_heads():
     s._go = lambda trial, centre, opening, yaw: centres.append(np.array(centre, dtype=float))
     s._too_strong = lambda trial: False
     s._lowest = lambda head, table_z, centre_xy, opening: 0.90
+    s._descent_opening = lambda head, table_z, centre_xy, neck_width_m: 0.15
     centred = np.array([0.01, -0.0587, 1.0])  # where the centring found the opening
-    done = s._descend(SimpleNamespace(), None, 0.73, centred, 0.15, np.random.default_rng(0))
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: SimpleNamespace(neck_width_m=0.154)),
+        episode=SimpleNamespace(event=lambda kind, **detail: None),
+    )
+    done = s._descend(trial, None, 0.73, centred, np.random.default_rng(0))
     assert done and len(centres) == 5  # 1.00 → 0.90 m in 2 cm steps
     np.testing.assert_allclose(np.array(centres)[:, :2], np.tile(centred[:2], (5, 1)))
     assert centres[-1][2] == pytest.approx(0.90)
+
+
+@pytest.mark.parametrize("size", ["sh", "bh"])
+def test_the_descent_holds_the_collar_as_narrow_as_the_hands_clearing_the_head_allow(size):
+    """Small head: the narrowest opening whose hands pass below the cut, where the collar held
+    between them clears the head by more (measured on the planar ellipse of its length); big
+    head: no opening gets the hands there, the descent keeps 1.05 A."""
+    import math
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s, shirt = StrategyDressing(), get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size=size, neck_length_m=shirt.neck_length_m))
+    a, cut = shirt.neck_width_m, head.planes(0.0)["cut"]
+    opening = s._descent_opening(head, 0.0, head.xy_m, a)
+    if size == "bh":
+        assert opening == pytest.approx(s.stretch * a)
+        return
+    assert s.stretch_min * a <= opening < s.stretch * a
+    assert s._lowest(head, 0.0, head.xy_m, opening) < cut  # the hands get past the head
+    assert s._lowest(head, 0.0, head.xy_m, opening - 0.01 * a) >= cut  # and no narrower one
+
+    def across(chord: float) -> float:  # the collar as an ellipse of its length, Ramanujan
+        lo, hi, half = 0.0, chord, 0.5 * chord
+        for _ in range(60):
+            b = 0.5 * (lo + hi)
+            p = math.pi * (3 * (half + b) - math.sqrt((3 * half + b) * (half + 3 * b)))
+            lo, hi = (b, hi) if p < shirt.neck_length_m else (lo, b)
+        return 2 * b
+
+    d = head.head.diameter_m  # the collar's clearance past the head, each side:
+    assert (across(s.stretch * a) - d) / 2 < 0.005 < 0.01 < (across(opening) - d) / 2

@@ -20,7 +20,12 @@ def _held_towel():
     return ep, loads
 
 
-@pytest.mark.parametrize("ratio", [0.8, 1.25])
+# The held towel's converged readings are not constant over the 0.3 s: measured sample by sample
+# (2026-12-23, coarse), the left hand's in-plane load ranged from 0.93 to 1.29 times its first
+# value, single readings jumping by a quarter (the inertia term of a towel still settling). A
+# bound 1.25 times the first load was crossed at 0.662 s and the pinch rightly slipped, so the
+# no-slip case sits at 1.5 times.
+@pytest.mark.parametrize("ratio", [0.8, 1.5])
 def test_a_pinch_slips_exactly_when_its_load_exceeds_mu_times_grip(ratio):
     ep, loads = _held_towel()
     weight = ep.world.cloth_mass_kg * ep.world.cfg.gravity_m_s2

@@ -20,6 +20,7 @@ from clothlab.platform.recording import Recording
 from clothlab.platform.sensors import SensorFT, SensorFTCfg, wrench_on_hand
 from clothlab.robots.motion import TeamMotion
 from clothlab.robots.registry import get_robot
+from clothlab.robots.solve_schedule import SolveSchedule, backoff_max_for
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,7 @@ class Episode:
         backoff_max_s: After a solve that does not converge, the next waits twice as long, up
             to this [s]; a converged one restores ``solve_rate_hz``. Only converged readings
             count (forces, slips), so the unconverged solves skipped lose nothing usable.
+            Default: by the cloth (:func:`clothlab.robots.solve_schedule.backoff_max_for`).
     """
 
     def __init__(
@@ -80,12 +82,14 @@ class Episode:
         sensor=None,
         solve_rate_hz: float = 100.0,
         joint_torque: JointTorqueCfg | None = None,
-        backoff_max_s: float = 0.2,
+        backoff_max_s: float | None = None,
     ):
         self.world, self.motion = world, motion
-        self.solve_every = max(1, round(1.0 / (solve_rate_hz * world.clock.frame_dt_s)))
-        self.backoff_max = max(self.solve_every, round(backoff_max_s / world.clock.frame_dt_s))
-        self._interval, self._next_solve = self.solve_every, 0
+        self.schedule = SolveSchedule.from_rates(
+            world.clock.frame_dt_s,
+            solve_rate_hz,
+            backoff_max_for(world) if backoff_max_s is None else backoff_max_s,
+        )
         self.hands = {p: Hand(world, p) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
         self.equilibrium = EquilibriumSolver(world, equilibrium_cfg_for(world))
@@ -231,18 +235,14 @@ class Episode:
             "support",
             "head",
         }
-        if (groups or contacts) and (changed or w.frame >= self._next_solve):
+        if (groups or contacts) and (changed or self.schedule.due(w.frame)):
             v, a = self._motion()
             self.last_eq = self.equilibrium.solve(
                 groups, accelerations=a, velocities=v, warm_start=True, contacts=contacts
             )
-            # back off while the balance does not close (cloth dragged over the table, where a
-            # solve takes long and its reading is unusable); back to the full rate once it does
-            failed = not self.last_eq.converged
-            self._interval = (
-                min(2 * self._interval, self.backoff_max) if failed else self.solve_every
-            )
-            self._next_solve = w.frame + self._interval
+            # back off while the balance does not close (cloth dragged over the table, a shirt
+            # bunched on the head: a solve takes long and its reading is unusable)
+            self.schedule.solved(w.frame, self.last_eq.converged)
         elif not groups and not contacts:
             self.last_eq = None
         eq = self.last_eq

@@ -290,9 +290,9 @@ class StrategyDressing(Strategy):
         else:
             trial.episode.event("dressing_restart", reason="time")
             return False
-        return self._descend(trial, head, table_z, centre, wide, rng)  # 4. down past the head
+        return self._descend(trial, head, table_z, centre, rng)  # 4. down past the head
 
-    def _descend(self, trial: TrialRun, head, table_z: float, centre, wide: float, rng) -> bool:
+    def _descend(self, trial: TrialRun, head, table_z: float, centre, rng) -> bool:
         """Down past the head from where the centring left the team, wiggling; True if done.
 
         The team keeps the centred xy: the opening sits over the head there, not where the
@@ -303,7 +303,10 @@ class StrategyDressing(Strategy):
         beside the head).
         """
         centre = np.array(centre, dtype=float)
-        floor = self._lowest(head, table_z, centre[:2], wide)
+        shirt = trial.knowledge.garment()
+        opening = self._descent_opening(head, table_z, centre[:2], shirt.neck_width_m)
+        floor = self._lowest(head, table_z, centre[:2], opening)
+        trial.episode.event("descent", opening_m=opening, floor_m=floor)
         while centre[2] > floor + 1e-6:
             if self._too_strong(trial):
                 trial.episode.event("dressing_restart", reason="force")
@@ -311,8 +314,30 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, floor)
             yaw = float(rng.normal(0.0, 0.5 * self.wiggle_yaw_rad))
             wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
-            self._go(trial, centre + wiggle, wide, yaw)
+            self._go(trial, centre + wiggle, opening, yaw)
         return True
+
+    def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
+        """The descent's formation: the narrowest whose hands still get below the cut [m].
+
+        Searched from ``stretch_min`` up to ``stretch`` times the neck width, against the
+        head's cut plane (the lower plane of its top part).
+
+        Held by its neck points, the collar is about an ellipse whose width across the
+        formation shrinks as the hands part. The ``hm-s`` collar (0.417 m, from its measures)
+        held 1.05 A = 16.2 cm apart is 10.0 cm across, 2 mm more on each side than the small
+        head (9.6 cm): the measured trials pushed it down over the head that way and it slid
+        off to one side (the shirt "beside the head", docs/dressing.md). At 0.95 A, the
+        narrowest at which the hands clear the small head down past its cut plane, it is
+        11.9 cm across. Where no opening in the range gets the hands below the cut (the big
+        head, wider than the collar can span between hands that pass beside it), the descent
+        keeps ``stretch``.
+        """
+        cut = head.planes(table_z)["cut"]
+        for f in np.arange(self.stretch_min, self.stretch + 1e-9, 0.01):
+            if self._lowest(head, table_z, centre_xy, f * neck_width_m) < cut:
+                return float(f * neck_width_m)
+        return float(self.stretch * neck_width_m)
 
     def _free_halves(self, obs, head, yaw: float) -> tuple[float, float]:
         from clothlab.protocols.baselines.vision import head_free_halves
