@@ -326,12 +326,11 @@ class StrategyDressing(Strategy):
         Held by its neck points, the collar is about an ellipse whose width across the
         formation shrinks as the hands part. The ``hm-s`` collar (0.417 m, from its measures)
         held 1.05 A = 16.2 cm apart is 10.0 cm across, 2 mm more on each side than the small
-        head (9.6 cm): the measured trials pushed it down over the head that way and it slid
-        off to one side (the shirt "beside the head", docs/dressing.md). At 0.95 A, the
-        narrowest at which the hands clear the small head down past its cut plane, it is
-        11.9 cm across. Where no opening in the range gets the hands below the cut (the big
-        head, wider than the collar can span between hands that pass beside it), the descent
-        keeps ``stretch``.
+        head (9.6 cm); every measured small-head trial that went down so ended with the shirt
+        beside the head (docs/dressing.md). At 0.95 A, the narrowest at which the hands clear
+        the small head down past its cut plane (the team over its axis), it is 11.9 cm across.
+        Where no opening in the range gets the hands below the cut (the big head, wider than
+        the collar can span between hands that pass beside it), the descent keeps ``stretch``.
         """
         cut = head.planes(table_z)["cut"]
         for f in np.arange(self.stretch_min, self.stretch + 1e-9, 0.01):
