@@ -51,24 +51,19 @@ def run(mode: str, frames: int) -> dict:
     )
     mesh = cloth_mesh(scene)
     start, pairs = _folded(mesh, scene.table.height_m, 2.0 * scene.resolved_material.thickness_m)
-    build = ClothWorld._build_solver
+    import newton.solvers as solvers
+
+    vbd = solvers.SolverVBD
     freq = {"PRE_POST_INIT": None, "PRE_INIT": SolverBase.CollisionFrequencyType.PRE_INIT}[mode]
 
-    def patched(self, self_contact=None):
+    def with_frequency(model, **kwargs):
         """The world's own solver, with the self-contact slot's detection set to ``freq``."""
-        s, slot = self.cfg.solver, SolverBase.CollisionSlot.SOFT_SELF_CONTACT
-        if freq is None or not (s.self_contact if self_contact is None else self_contact):
-            return build(self, self_contact)
-        kwargs = {"iterations": self.cfg.resolution.iterations,
-                  "particle_enable_self_contact": True,
-                  "particle_self_contact_margin": self._contact_margin_m,
-                  "particle_self_contact_gap": self._contact_gap_m,
-                  "particle_vertex_contact_buffer_size": s.self_contact_buffer_vertex,
-                  "particle_edge_contact_buffer_size": s.self_contact_buffer_edge,
-                  "collision_frequency_type": {slot: freq}}  # fmt: skip
-        return self._newton.solvers.SolverVBD(self.model, **kwargs)
+        if freq is not None and kwargs.get("particle_enable_self_contact"):
+            slot = SolverBase.CollisionSlot.SOFT_SELF_CONTACT
+            kwargs["collision_frequency_type"] = {slot: freq}
+        return vbd(model, **kwargs)
 
-    ClothWorld._build_solver = patched
+    solvers.SolverVBD = with_frequency  # the world builds its solvers through this name
     try:
         world = ClothWorld(scene, mesh, start)
         world.step_frames(3)
@@ -78,7 +73,7 @@ def run(mode: str, frames: int) -> dict:
         end = world.positions()
         wall = time.perf_counter() - t0
     finally:
-        ClothWorld._build_solver = build
+        solvers.SolverVBD = vbd
     gap = end[pairs[:, 1], 2] - end[pairs[:, 0], 2]  # top minus bottom, per mirrored pair
     return {
         "mode": mode,
