@@ -1,17 +1,11 @@
-"""The force-solve schedule: full rate, doubling back-off on failure, a cap by cloth."""
+"""The force-solve schedule: full rate, doubling back-off on failure, up to a cap."""
 
 from itertools import pairwise
-from types import SimpleNamespace
 
 import pytest
 
 from clothlab.errors import ConfigError
-from clothlab.robots.solve_schedule import (
-    BACKOFF_MAX_GARMENT_S,
-    BACKOFF_MAX_SHEET_S,
-    SolveSchedule,
-    backoff_max_for,
-)
+from clothlab.robots.solve_schedule import BACKOFF_MAX_S, SolveSchedule
 
 
 def _run(schedule: SolveSchedule, frames: int, converged) -> list[int]:
@@ -41,11 +35,9 @@ def test_failures_double_the_wait_up_to_the_cap_and_a_success_restores_the_rate(
     assert after and set(after) == {5}
 
 
-def test_the_cap_is_longer_for_a_garment():
-    sheet = SimpleNamespace(mesh=SimpleNamespace())
-    garment = SimpleNamespace(mesh=SimpleNamespace(points={"neck_left": 0}))
-    assert backoff_max_for(sheet) == BACKOFF_MAX_SHEET_S
-    assert backoff_max_for(garment) == BACKOFF_MAX_GARMENT_S > BACKOFF_MAX_SHEET_S
+def test_the_default_cap_is_a_second_of_frames():
+    s = SolveSchedule.from_rates(frame_dt_s=0.002, solve_rate_hz=100.0, backoff_max_s=BACKOFF_MAX_S)
+    assert BACKOFF_MAX_S == 1.0 and s.backoff_max == 500
 
 
 def test_a_cap_below_the_rate_is_the_rate_and_bad_rates_are_refused():

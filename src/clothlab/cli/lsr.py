@@ -229,6 +229,13 @@ def _register_train(group: argparse._SubParsersAction) -> None:
         help="weight γ of the action term (default: Paper B's 100 × (image size / 256 px)²)",
     )
     t.add_argument("--device", default="cpu", help="cpu (default), cuda or cuda:N")
+    t.add_argument(
+        "--precision",
+        default="fp32",
+        choices=("fp32", "bf16"),
+        help="fp32 (default), or bf16: the forward pass under bfloat16 autocast, for CUDA cards "
+        "with bfloat16 tensor cores (weights and losses stay float32; see docs/lsr.md)",
+    )
     t.add_argument("--threads", type=int, default=1, metavar="N", help=_THREADS_HELP)
     t.add_argument(
         "--seed", type=int, default=0, metavar="N", help="seed of weights and batches (default 0)"
@@ -456,6 +463,7 @@ def _run_train(args: argparse.Namespace) -> int:
             action_term=not args.no_action_term,
             beta_max=args.beta,
             gamma=args.gamma,
+            precision=args.precision,
             resume=not args.restart,
             progress=not args.quiet,
         ).text

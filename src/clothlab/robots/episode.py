@@ -20,7 +20,7 @@ from clothlab.platform.recording import Recording
 from clothlab.platform.sensors import SensorFT, SensorFTCfg, wrench_on_hand
 from clothlab.robots.motion import TeamMotion
 from clothlab.robots.registry import get_robot
-from clothlab.robots.solve_schedule import SolveSchedule, backoff_max_for
+from clothlab.robots.solve_schedule import BACKOFF_MAX_S, SolveSchedule
 
 
 @dataclass(frozen=True)
@@ -71,7 +71,7 @@ class Episode:
         backoff_max_s: After a solve that does not converge, the next waits twice as long, up
             to this [s]; a converged one restores ``solve_rate_hz``. Only converged readings
             count (forces, slips), so the unconverged solves skipped lose nothing usable.
-            Default: by the cloth (:func:`clothlab.robots.solve_schedule.backoff_max_for`).
+            Default: :data:`clothlab.robots.solve_schedule.BACKOFF_MAX_S`.
     """
 
     def __init__(
@@ -88,7 +88,7 @@ class Episode:
         self.schedule = SolveSchedule.from_rates(
             world.clock.frame_dt_s,
             solve_rate_hz,
-            backoff_max_for(world) if backoff_max_s is None else backoff_max_s,
+            BACKOFF_MAX_S if backoff_max_s is None else backoff_max_s,
         )
         self.hands = {p: Hand(world, p) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}

@@ -1,16 +1,19 @@
 """When an episode solves the held cloth's balance of forces: a fixed rate, backing off on failure.
 
-A force solve that does not converge gives no reading (only converged readings count as forces
-or decide slips), yet it costs the most: it runs to its iteration limit. So after a failed solve
-the next one waits twice as long, up to a cap, and a converged solve restores the full rate.
+A force solve that does not converge gives no force reading (only converged readings count as
+forces; they decide slips too, but for a loose pinch dragged along the cloth), yet it costs the
+most: it runs to its iteration limit. So after a failed solve the next one waits twice as long,
+up to a cap, and a converged solve restores the full rate.
 
-The cap depends on the cloth. Measured on the coarse [sh] pg2 dressing trial
-(``benchmarks/trial_phases.py --task dressing``, docs/performance.md): once the shirt lay on the
-head (from 9.5 s of simulated time to the end, 22 s), every solve failed after the garment's
-128 Newton iterations, about 10 s of wall time each; at the 0.2 s cap that was five a simulated
-second, 640 s of the trial's 1656 s, for no reading. A garment waits up to 1 s; a sheet
-(towel, tablecloth, strip), whose failed solves are short-lived (cloth dragged over the table)
-and cheaper, keeps 0.2 s.
+The cap is 1 s for every cloth. Measured with ``benchmarks/trial_phases.py``
+(docs/performance.md):
+
+- the coarse [sh] pg2 dressing trial: once the shirt lay on the head, every solve failed after
+  the garment's 128 Newton iterations (about 10 s of wall time each); at a 0.2 s cap that was
+  five a simulated second, for no reading. The 1 s cap cut the failed solves' time by 40 %.
+- the coarse towel pg2 trial: while the towel was dragged over the table in the fold (2–12 s),
+  every solve failed (0 of 46), 0.5 s each. The 1 s cap took the trial from 176 to 145 s of wall
+  time with the same outcome (fold area, converged solves, mean wrist force to 0.01 N).
 """
 
 from __future__ import annotations
@@ -19,14 +22,8 @@ from dataclasses import dataclass
 
 from clothlab.validate import require_positive
 
-#: Longest wait after failed solves [s], for sheets and for garments (see the module docstring).
-BACKOFF_MAX_SHEET_S = 0.2
-BACKOFF_MAX_GARMENT_S = 1.0
-
-
-def backoff_max_for(world) -> float:
-    """The back-off cap for the world's cloth [s]: longer for a garment (module docstring)."""
-    return BACKOFF_MAX_GARMENT_S if hasattr(world.mesh, "points") else BACKOFF_MAX_SHEET_S
+#: Longest wait after failed solves [s] (see the module docstring).
+BACKOFF_MAX_S = 1.0
 
 
 @dataclass

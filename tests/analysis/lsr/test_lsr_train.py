@@ -101,3 +101,34 @@ def test_a_run_whose_losses_become_nan_stops_with_a_clear_error(data_dir, tmp_pa
     info = json.loads((tmp_path / "run" / "model.json").read_text())
     assert not info["finished"] and info["epochs_done"] == 2
     assert not (tmp_path / "run" / "model.pt").exists()
+
+
+def test_bf16_forward_pass_trains_like_fp32_and_is_part_of_the_run(data_dir, tmp_path):
+    fp32 = train_mapping(data_dir, _cfg(epochs=1), tmp_path / "fp32", progress=False)
+    bf16 = train_mapping(
+        data_dir, _cfg(epochs=1, precision="bf16"), tmp_path / "bf16", progress=False
+    )
+    a, b = fp32.info["history"][0], bf16.info["history"][0]
+    # same weights and batches; bfloat16 keeps 8 bits of mantissa, so the losses differ by a
+    # fraction of a percent, not by orders
+    assert a["recon"] != b["recon"] and b["recon"] == pytest.approx(a["recon"], rel=0.02)
+    assert bf16.info["cfg"]["precision"] == "bf16"
+    assert all(
+        v.dtype == torch.float32 for v in bf16.model.state_dict().values() if v.is_floating_point()
+    )
+    with pytest.raises(ConfigError, match="another config"):
+        train_mapping(data_dir, _cfg(epochs=1), tmp_path / "bf16", progress=False)
+    with pytest.raises(ConfigError, match="precision"):
+        _cfg(precision="fp16")
+
+
+def test_a_checkpoint_from_before_the_precision_field_resumes(data_dir, tmp_path):
+    cfg = _cfg(epochs=2)
+    train_mapping(data_dir, _cfg(epochs=1, checkpoint_every=1), tmp_path / "old", progress=False)
+    path = tmp_path / "old" / "last.pt"
+    ck = torch.load(path, weights_only=True)
+    del ck["cfg"]["precision"]
+    ck["cfg"]["epochs"] = 2  # the same run, asked for one more epoch
+    torch.save(ck, path)
+    run = train_mapping(data_dir, cfg, tmp_path / "old", progress=False)
+    assert run.info["epochs_done"] == 2 and len(run.info["history"]) == 2

@@ -172,6 +172,7 @@ def train_job(
     action_term: bool = True,
     beta_max: float | None = None,
     gamma: float | None = None,
+    precision: str = "fp32",
     resume: bool = True,
     progress: bool = True,
 ) -> LsrSummary:
@@ -212,6 +213,7 @@ def train_job(
         use_action_term=action_term,
         beta_max=beta_max,
         gamma=gamma,
+        precision=precision,
     )
     run = train_mapping(data, cfg, out, resume=resume, progress=progress)
     info = run.info

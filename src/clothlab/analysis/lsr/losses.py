@@ -79,6 +79,9 @@ class LSRTrainCfg:
     """torch CPU threads during training (0: leave torch's setting)."""
     checkpoint_every: int = 10
     """Write ``last.pt`` every this many epochs (and after the final one)."""
+    precision: str = "fp32"
+    """``fp32``, or ``bf16``: the network's forward pass under bfloat16 autocast (and, on CUDA,
+    in channels-last memory order); weights, optimiser and losses stay float32."""
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.dm_every < 1:
@@ -89,6 +92,8 @@ class LSRTrainCfg:
             )
         if self.p not in (1.0, 2.0, float("inf")):
             raise ConfigError(f"p must be 1, 2 or inf, got {self.p}")
+        if self.precision not in ("fp32", "bf16"):
+            raise ConfigError(f"precision must be 'fp32' or 'bf16', got {self.precision!r}")
         if min(self.lr, self.gamma + 1, self.beta_max + 1, self.checkpoint_every) <= 0:
             raise ConfigError("lr and checkpoint_every must be > 0; gamma, beta_max >= 0")
 

@@ -89,6 +89,11 @@ def _cfg_from_json(d: dict[str, Any]) -> LSRTrainCfg:
     return LSRTrainCfg(**{**d, "model": VAECfg(**d["model"])})
 
 
+def _normalised(cfg_json: dict[str, Any]) -> dict[str, Any]:
+    """A stored config as JSON with the fields it lacks (added since) at their defaults."""
+    return json.loads(json.dumps(asdict(_cfg_from_json(cfg_json))))
+
+
 def _save(obj: Any, path: Path) -> None:
     import torch
 
@@ -119,7 +124,9 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
             for j in (0, 1)
         )
         a = torch.as_tensor(flags[b], dtype=torch.float32, device=device)
-        out = model(torch.cat([x1, x2]))
+        with _forward_precision(cfg.precision, device):
+            out = model(_memory_format(cfg.precision, device, torch.cat([x1, x2])))
+        out = tuple(None if t is None else t.float() for t in out)
         n = len(b)
         halves = [
             tuple(None if t is None else t[s] for t in out) for s in (slice(0, n), slice(n, 2 * n))
@@ -142,6 +149,28 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
     )
     row["dm"] = update_dm(dm, epoch + 1, act, no, cfg)
     return row
+
+
+def _forward_precision(precision: str, device):
+    """The forward pass's autocast context: bfloat16 for ``bf16``, none for ``fp32``.
+
+    bfloat16 keeps float32's exponent range, so no loss scaling is needed; the outputs are cast
+    back to float32 before the loss, and the weights and the optimiser stay float32.
+    """
+    import torch
+
+    if precision == "fp32":
+        return contextlib.nullcontext()
+    return torch.autocast(device_type=device.type, dtype=torch.bfloat16)
+
+
+def _memory_format(precision: str, device, x):
+    """``x`` in channels-last order for a ``bf16`` run on CUDA (cuDNN's fast layout), else ``x``."""
+    import torch
+
+    if precision == "bf16" and device.type == "cuda":
+        return x.contiguous(memory_format=torch.channels_last)
+    return x
 
 
 @contextlib.contextmanager
@@ -230,11 +259,14 @@ def train_mapping(
     ):
         torch.manual_seed(cfg.seed)
         model = build_mapping_model(cfg.model).to(device)
+        if cfg.precision == "bf16" and device.type == "cuda":
+            model = model.to(memory_format=torch.channels_last)
         opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
         start, dm, history, seconds = 0, cfg.dm_start, [], 0.0
         if resume and ckpt_path.is_file():
             ck = torch.load(ckpt_path, map_location=device, weights_only=True)
-            if ck["cfg"] != cfg_json or ck["data_id"] != data_id:
+            # a checkpoint written before a config field existed holds that field's default
+            if _normalised(ck["cfg"]) != cfg_json or ck["data_id"] != data_id:
                 raise ConfigError(
                     f"{out} holds a run of another config or dataset; choose "
                     "another out_dir or pass resume=False"
