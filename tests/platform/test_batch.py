@@ -74,6 +74,26 @@ def test_a_failing_driver_does_not_stall_the_others():
     assert isinstance(results[1], np.ndarray) and batch.frame == 6
 
 
+def test_the_frame_graph_is_captured_in_the_calling_thread_before_the_workers_start(monkeypatch):
+    """CUDA stream capture belongs to the capturing thread: on an H200 a capture made in a
+    lockstep worker failed ("unknown stream"). run_lockstep captures before it starts them."""
+    import threading
+
+    scene = _scene()
+    mesh = cloth_mesh(scene)
+    batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
+    captured_in, real = [], ClothBatch._capture
+
+    def spy(self):
+        captured_in.append(threading.current_thread())
+        return real(self)
+
+    monkeypatch.setattr(ClothBatch, "_capture", spy)
+    run_lockstep(batch, [_rest, _rest])
+    assert captured_in == [threading.current_thread()]
+    assert batch.device == batch.cfg.device == "cpu"  # resolved where built ("cuda" → "cuda:0")
+
+
 def test_view_indices_are_local_and_checked():
     scene = _scene()
     mesh = cloth_mesh(scene)

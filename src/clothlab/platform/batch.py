@@ -361,6 +361,8 @@ def run_lockstep(batch: ClothBatch, drivers: Sequence) -> list:
     Returns:
         Each driver's return value, or the exception it raised, by world.
     """
+    if batch.cfg.solver.graph_capture:
+        batch.graph()  # captured here, in the thread that built the batch, not in a worker
     views = batch.views()[: len(drivers)]
     lock = Lockstep(batch, range(len(drivers)))
     lock.attach(views)

@@ -7,6 +7,8 @@ vertices with anchors, advance by frames.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from clothlab.cloth.mesh import ClothMesh
@@ -62,12 +64,18 @@ class ClothWorld:
             raise ConfigError(
                 f"initial positions have shape {positions.shape}, expected ({mesh.vertex_count}, 3)"
             )
+        wp, newton = import_newton()
+        # "cuda" names the calling thread's current device: resolve it here, once, so that
+        # worker threads (batched trials, the force twin) use the same device and its streams
+        # (measured on an H200: a graph captured in a lockstep thread failed, "unknown stream")
+        device = str(wp.get_device(cfg.device))
+        if device != cfg.device:
+            cfg = dataclasses.replace(cfg, device=device)
         self.cfg = cfg
         self.mesh = mesh
         self.clock = cfg.clock
         self.time_s = 0.0
         self.frame = 0
-        wp, newton = import_newton()
         self._wp = wp
         self._newton = newton
         self.device = cfg.device
@@ -377,9 +385,7 @@ class ClothWorld:
             contact = self._gate.update(self.state_0.particle_q.numpy())
             self._active = self.solver if contact else self._solver_free
         if self.cfg.solver.graph_capture:
-            if contact not in self._graphs:
-                self._graphs[contact] = self._capture()
-            self._wp.capture_launch(self._graphs[contact])
+            self._wp.capture_launch(self.graph(contact))
         else:
             self._simulate_frame()
         self.anchors.hold()
@@ -390,6 +396,17 @@ class ClothWorld:
         """Advance ``n`` frames with the anchors held where they are."""
         for _ in range(n):
             self.step_frame()
+
+    def graph(self, self_contact: bool = True):
+        """The captured frame with or without self-contact, captured on first use.
+
+        Capture it from the thread that built the world before stepping from other threads
+        (:func:`clothlab.platform.batch.run_lockstep` does): CUDA stream capture is tied to
+        the capturing thread.
+        """
+        if self_contact not in self._graphs:
+            self._graphs[self_contact] = self._capture()
+        return self._graphs[self_contact]
 
     def _capture(self):
         wp = self._wp
