@@ -111,3 +111,45 @@ def test_a_grasp_lost_during_man_fails_it():
     assert judge_trial(rec).segments[0].phases == {"GR1": 1, "GR2": 1, "MAN": 0}
     rec.add_event(2.5, "slip", member="right", bound_n=5.0)  # during MAN
     assert judge_trial(rec).segments[0].phases == {"GR1": 1, "GR2": 0, "MAN": 0}
+
+
+def _held_then_released(valid) -> Recording:
+    """MAN from 0 to 5 s; both hands hold 40 N and 2 N until they open at 3 s, then read zero;
+    ``valid(t)`` says which samples have a valid reading."""
+    mesh = rectangle_mesh(L, W, 10)
+    folded = _folded()
+    rec = Recording(meta={
+        "task": "towel", "object": "towel-small", "start": "pg2", "strategy": "test",
+        "trial": 1, "seed": 7, "members": ["left", "right"], "corners": dict(mesh.corners),
+        "cloth_area_m2": L * W, "cloth_size_m": [L, W], "table": dataclasses.asdict(TableCfg()),
+        "planned_grasps": {},
+    })  # fmt: skip
+    rec.add_snapshot(0.0, folded)
+    rec.add_event(0.0, "phase_start", phase="MAN", segment=0, holding={"left": 1, "right": 1})
+    rec.add_event(0.5, "move", members=["left", "right"], duration_s=2.0)
+    rec.add_event(3.0, "open", member="left")
+    rec.add_event(3.0, "open", member="right")
+    for k in range(11):
+        tk, held = 0.5 * k, 0.5 * k < 3.0
+        rec.add_sample(tk, ft_force_world_left=np.array([0.0, 0.0, 40.0 if held else 0.0]),
+                       ft_force_world_right=np.array([0.0, 0.0, -2.0 if held else 0.0]),
+                       force_converged=bool(valid(tk)))  # fmt: skip
+    rec.add_snapshot(5.0, folded)
+    rec.add_event(5.0, "phase_end", phase="MAN", segment=0, holding={"left": 0, "right": 0})
+    rec.final = {"positions": folded, "faces": mesh.faces, "rest_uv": mesh.rest_uv}
+    return rec.finish()
+
+
+def test_robots_without_a_valid_reading_while_they_held_get_no_force_figures():
+    """Measured on the coarse tablecloth trial: no solve converged while the cloth was held, so
+    only the samples after the release counted, and the figures were those of empty hands."""
+    seg = judge_trial(_held_then_released(lambda t: t >= 3.0)).segments[0]
+    assert seg.forces == {}
+    notes = " ".join(seg.notes)
+    assert "left: no valid force reading while it held the cloth" in notes
+    assert "right: no valid force reading while it held the cloth" in notes
+    assert "45 % of MAN samples with a valid reading" in notes
+    # one valid sample while holding is enough: the zeros after the release count with it
+    seg = judge_trial(_held_then_released(lambda t: t >= 3.0 or t == 1.0)).segments[0]
+    assert seg.forces["left"].max_N == pytest.approx(40.0) and seg.forces["left"].min_N == 0.0
+    assert "no valid force reading" not in " ".join(seg.notes)

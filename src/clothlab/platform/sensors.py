@@ -3,6 +3,14 @@
 It is reported as a real 6-axis sensor reports it (rate, delay, bias, noise, low-pass filter,
 saturation).
 
+Validity: a reading is only as good as the wrenches its filter has seen. A sample whose true
+wrench is not a reading (an unconverged force solve) is passed as ``valid=False``; the filter
+keeps a bound on what such inputs still contribute to its output (exact for the first-order
+filter: their weights decay by ``1 − α`` a sample), and a reading counts as valid
+(:attr:`SensorFT.last_valid`) only once that bound is within the force noise. Measured on the
+coarse tablecloth trial before this existed: the 1100 N of an unconverged solve decayed through
+313, 89, 25, 7 N in the samples after the release, and those samples counted as readings.
+
 Sign convention: the reading is the force and torque the cloth exerts on the hand, about the
 sensor frame's origin, in the sensor frame; the hand's own weight is tared out, as after a
 zeroing with the gripper empty. A hand holding a hanging towel therefore reads a force pointing
@@ -63,23 +71,36 @@ class SensorFT:
     def __init__(self, cfg: SensorFTCfg, rng: np.random.Generator):
         self.cfg, self.rng = cfg, rng
         self._filtered: np.ndarray | None = None
-        self._queue: list[np.ndarray] = []
+        self._tainted = 0.0  # bound on the filtered force from invalid inputs [N]
+        self._queue: list[tuple[np.ndarray, float]] = []
+        self.last_valid = True
+        """Whether the last reading is free of invalid inputs, within the force noise."""
 
-    def read(self, true_wrench: np.ndarray) -> np.ndarray:
-        """One sample: ``(6,)`` force [N] and torque [N·m] in the sensor frame."""
+    def read(self, true_wrench: np.ndarray, valid: bool = True) -> np.ndarray:
+        """One sample: ``(6,)`` force [N] and torque [N·m] in the sensor frame.
+
+        Args:
+            true_wrench: The wrench of the cloth on the hand in the sensor frame.
+            valid: Whether ``true_wrench`` is a reading (a converged solve); see the module
+                docstring for what an invalid one does to the readings after it.
+        """
         c = self.cfg
         w = np.asarray(true_wrench, dtype=float)
+        bad = 0.0 if valid else float(np.linalg.norm(w[:3]))
         if c.lowpass_hz is not None:
             alpha = 1.0 - np.exp(-2.0 * np.pi * c.lowpass_hz / c.rate_hz)
-            self._filtered = (
-                w if self._filtered is None else self._filtered + alpha * (w - self._filtered)
-            )
+            first = self._filtered is None
+            self._filtered = w if first else self._filtered + alpha * (w - self._filtered)
+            self._tainted = bad if first else (1.0 - alpha) * self._tainted + alpha * bad
             w = self._filtered
-        self._queue.append(w)
+        else:
+            self._tainted = bad
+        self._queue.append((w, self._tainted))
         delay = round(c.delay_s * c.rate_hz)
-        w = self._queue[0] if len(self._queue) > delay else np.zeros(6)
+        w, tainted = self._queue[0] if len(self._queue) > delay else (np.zeros(6), 0.0)
         if len(self._queue) > delay:
             self._queue.pop(0)
+        self.last_valid = tainted <= max(c.force_noise_std_n, 1e-6)
         noise = np.r_[
             self.rng.normal(0.0, c.force_noise_std_n, 3),
             self.rng.normal(0.0, c.torque_noise_std_nm, 3),

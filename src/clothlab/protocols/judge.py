@@ -27,7 +27,10 @@ Rules (SPEC §3, with the simulator's exact observables):
   beyond the benchmark; the end-effector forces are the Panda's joint-torque estimate.
 - **Time.** From the segment's first robot motion to the end of its MAN phase.
 - **Forces.** Per robot, the norms of its wrist force readings (world axes) during MAN, over the
-  samples whose force solve converged (``force_converged``); the fraction used is kept.
+  samples with a valid reading (``force_converged``: the solve converged, or nothing was held,
+  and the sensor's filter holds nothing of earlier unconverged solves); the fraction used is
+  kept. A robot that held the cloth in MAN without one valid reading while holding gets no
+  figures, and a note says so: its samples with nothing held read zero, not the cloth.
 """
 
 from __future__ import annotations
@@ -131,10 +134,16 @@ def _forces(rec, t0: float, t1: float, members, series: str = "ft_force_world",
     out, notes = {}, []
     fraction = float(used.sum() / max(inside.sum(), 1))
     if inside.any() and fraction < 1.0:
-        notes.append(f"forces from the {fraction * 100:.0f} % of MAN samples whose solve converged")
+        notes.append(f"forces from the {fraction * 100:.0f} % of MAN samples with a valid "
+                     "reading (a converged solve, or nothing held)")  # fmt: skip
     for m in members:
         key = f"{series}_{m}"
-        mine = used & _holds(rec, m, t) if pause else used
+        held = _holds(rec, m, t)
+        if (inside & held).any() and not (used & held).any():
+            # only samples with nothing held are left: their zeros are not the held cloth's
+            notes.append(f"{m}: no valid force reading while it held the cloth")
+            continue
+        mine = used & held if pause else used
         if key in rec.series and mine.any():
             norm = np.linalg.norm(rec.series[key][mine], axis=1)
             out[m] = ForceStats(float(norm.min()), float(norm.mean()), float(norm.max()), fraction)

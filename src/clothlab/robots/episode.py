@@ -282,8 +282,9 @@ class Episode:
     def _tick(self, truth: dict, eq) -> dict:
         """One control tick's readings of every hand's sensors from the frame's true wrenches."""
         samples = {}
+        solved = bool(eq.converged) if eq else True  # nothing held: the true wrench is zero
         for prefix, (r, true) in truth.items():
-            reading = self.sensors[prefix].read(true)
+            reading = self.sensors[prefix].read(true, valid=solved)
             samples[f"ft_{prefix}"] = reading
             samples[f"ft_force_world_{prefix}"] = r @ reading[:3]
             samples[f"true_force_world_{prefix}"] = r @ true[:3]
@@ -295,5 +296,7 @@ class Episode:
             on_head = eq.forces_N.get("head") if eq is not None else None
             samples["head_force_world"] = np.zeros(3) if on_head is None else -on_head
         samples["balance_error_N"] = eq.balance_error_N if eq else 0.0
-        samples["force_converged"] = bool(eq.converged) if eq else True
+        # a valid sample: a converged solve (or nothing held), and sensors whose filters hold
+        # nothing of earlier unconverged ones (docs/forces.md)
+        samples["force_converged"] = solved and all(s.last_valid for s in self.sensors.values())
         return samples
