@@ -99,6 +99,7 @@ class ClothWorld:
         self._robots_dirty = bool(self.robots)
         self._robots_moving = False
         self._commanded = False
+        self._body_q: np.ndarray | None = None  # body poses read this frame (link_pose)
 
     # --- building -------------------------------------------------------------------------
     def _build_model(self, positions: np.ndarray):
@@ -348,7 +349,9 @@ class ClothWorld:
                 f"{member.prefix}: no link {link!r}; links: {', '.join(member.body_index)}"
             )
         self._update_robots()
-        x = self.state_0.body_q.numpy()[member.body_index[link]].astype(np.float64)
+        if self._body_q is None:  # one read from the device a frame: 4 link poses a frame
+            self._body_q = self.state_0.body_q.numpy()
+        x = self._body_q[member.body_index[link]].astype(np.float64)
         return x[:3], _quat_xyzw_to_matrix(x[3:])
 
     def member(self, prefix: str):
@@ -371,6 +374,7 @@ class ClothWorld:
         self.model.joint_qd.assign(_free_safe_qd(qd, self.model).astype(np.float32))
         for state in (self.state_0, self.state_1):
             self._newton.eval_fk(self.model, self.model.joint_q, self.model.joint_qd, state)
+        self._body_q = None
         self._joint_q_prev = self._joint_q.copy()
         self._robots_dirty = False
 
@@ -389,6 +393,7 @@ class ClothWorld:
         else:
             self._simulate_frame()
         self.anchors.hold()
+        self._body_q = None
         self.time_s += self.clock.frame_dt_s
         self.frame += 1
 
