@@ -4,14 +4,12 @@ The wrist-force solves rarely converge while cloth is dragged over the table (do
 and where float64 solves do converge they read several times what float32 ones read
 (docs/performance.md). This benchmark drags the small towel, lying flat on the table, by one
 whole edge (all its vertices held, as a clamp would), straight away from the towel at a constant
-slow speed, and compares the held
-edge's horizontal reaction with the friction the whole sliding towel must feel:
-``μ g (m − m_held)`` with Newton's mixed friction ``μ = sqrt(μ_cloth · μ_table)`` (the held
-vertices are off the table: the anchors carry their weight); air drag at this speed is under
-1 % of it. It reports, per solve precision, how many solves converged and what they
-read, beside the pull force of the simulation itself (the held vertices' element forces are
-not available, so the simulation's truth is the sliding towel's momentum balance: friction,
-from the measured speed, must equal the pull once the speed is steady).
+slow speed, and compares the held edge's reaction along the pull with the friction the sliding
+towel must feel: ``μ g (m − m_held)`` with Newton's mixed friction ``μ = sqrt(μ_cloth · μ_table)``
+(the held vertices are off the table: the anchors carry their weight); air drag at this speed is
+under 1 % of it. It reports, per solve precision, how many solves converged and what they read,
+and the towel's mean speed along the pull (a towel still sticking in part would read less than
+full sliding friction).
 
 Usage: ``python benchmarks/drag_friction.py [--speed 0.05] [--seconds 1.5] [--rate 25]``.
 Writes ``benchmarks/results/drag_friction-<host>.json`` and prints a table.
@@ -20,7 +18,6 @@ Writes ``benchmarks/results/drag_friction-<host>.json`` and prints a table.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import socket
 from pathlib import Path
@@ -55,8 +52,7 @@ def run(speed: float, seconds: float, rate_hz: float) -> dict:
     weight = float(w.cloth_mass_kg * scene.gravity_m_s2)
     dt = w.clock.frame_dt_s
     every = max(1, round(1.0 / (rate_hz * dt)))
-    solvers = {p: EquilibriumSolver(w, dataclasses.replace(EquilibriumCfg(), precision=p))
-               for p in ("float32", "float64")}  # fmt: skip
+    solvers = {p: EquilibriumSolver(w, EquilibriumCfg(precision=p)) for p in ("float32", "float64")}
     rows = []
     v_prev = w.velocities()
     for k in range(round(seconds / dt)):

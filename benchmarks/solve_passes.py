@@ -19,7 +19,8 @@ shows while the run goes on. ``--solve-rate`` sets the episode's solve rate (def
 finish it.
 
 Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--precision float32|float64]
-[--solve-rate HZ] [--trace FILE] [--keep DIR] [--out FILE]``. Writes
+[--solve-rate HZ] [--trace FILE] [--keep DIR] [--task T --start S --object O --strategy X]
+[--out FILE]``. Writes
 ``benchmarks/results/solve_passes-<host>.json`` and prints the counts. The trial is stopped when
 the budget is spent (its output folder is temporary unless kept), so compare runs of the same
 budget.
@@ -46,11 +47,12 @@ class _Budget(Exception):
     """Raised inside the trial when the wall-time budget is spent."""
 
 
-def profiled_trial():
-    """The trial the solver benchmarks run: the coarse big towel from pg2, the fold baseline."""
+def profiled_trial(task="towel", start="pg2", obj="towel-big", strategy="towel-fold"):
+    """The trial the solver benchmarks run: by default the coarse big towel from pg2, the fold
+    baseline; the tablecloth's is ``("tablecloth", "pg2", "tablecloth", "tablecloth-spread")``."""
     from clothlab.protocols.runner import RunCfg
 
-    return RunCfg("towel", "pg2", "towel-big", "towel-fold", trials=1, preset="coarse")
+    return RunCfg(task, start, obj, strategy, trials=1, preset="coarse")
 
 
 def _wrap(
@@ -124,8 +126,9 @@ def run(
     trace: Path | None = None,
     solve_rate_hz: float = 100.0,
     keep: Path | None = None,
+    trial: tuple[str, str, str, str] = ("towel", "pg2", "towel-big", "towel-fold"),
 ) -> dict:
-    """Run the trial for ``seconds`` of wall time and return the counts."""
+    """Run the trial (task, start, object, strategy) for ``seconds`` of wall time; the counts."""
     from clothlab.protocols.runner import run_subtask
 
     counts: collections.Counter = collections.Counter()
@@ -137,7 +140,7 @@ def run(
         _wrap(counts, passes, t0 + seconds, precision, out, solve_rate_hz)
         folder = keep or Path(stack.enter_context(tempfile.TemporaryDirectory())) / "run"
         with contextlib.suppress(_Budget):
-            run_subtask(profiled_trial(), folder)
+            run_subtask(profiled_trial(*trial), folder)
             finished = True
     wall = time.perf_counter() - t0
     its = np.array([p[0] for p in passes]) if passes else np.zeros(0)
@@ -169,13 +172,19 @@ def main() -> None:
                     help="the episode's equilibrium solve rate (100 Hz, the default)")  # fmt: skip
     ap.add_argument("--trace", type=Path, help="JSON-lines file of every solve, as it finishes")
     ap.add_argument("--keep", type=Path, metavar="DIR", help="keep the trial's output folder here")
+    ap.add_argument("--task", default="towel", help="the trial's task (towel)")
+    ap.add_argument("--start", default="pg2", help="its start configuration (pg2)")
+    ap.add_argument("--object", default="towel-big", help="its cloth (towel-big)")
+    ap.add_argument("--strategy", default="towel-fold", help="its strategy (towel-fold)")
     ap.add_argument("--out", type=Path, help="results file")
     a = ap.parse_args()
     from clothlab.platform.provenance import provenance
 
     if a.solve_rate <= 0:
         ap.error(f"--solve-rate must be positive, got {a.solve_rate}")
-    row = run(a.seconds, a.precision, a.trace, a.solve_rate, a.keep) | {"provenance": provenance()}
+    trial = (a.task, a.start, a.object, a.strategy)
+    row = run(a.seconds, a.precision, a.trace, a.solve_rate, a.keep, trial)
+    row |= {"trial": list(trial), "provenance": provenance()}
     out = a.out or RESULTS / f"solve_passes-{socket.gethostname()}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(row, indent=2) + "\n")

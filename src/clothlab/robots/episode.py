@@ -70,7 +70,7 @@ class Episode:
         joint_torque: The joint torque sensors (Pandas).
         backoff_max_s: After a solve that does not converge, the next waits twice as long, up
             to this [s]; a converged one restores ``solve_rate_hz``. Only converged readings
-            count (forces, slips), so the unconverged solves skipped lose nothing usable.
+            count as forces (:mod:`clothlab.robots.solve_schedule` says what else they decide).
             Default: :data:`clothlab.robots.solve_schedule.BACKOFF_MAX_S`.
     """
 

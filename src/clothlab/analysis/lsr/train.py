@@ -164,13 +164,16 @@ def _forward_precision(precision: str, device):
     return torch.autocast(device_type=device.type, dtype=torch.bfloat16)
 
 
+def _channels_last(precision: str, device) -> bool:
+    """Whether tensors go in channels-last order: a ``bf16`` run on CUDA (cuDNN's fast layout)."""
+    return precision == "bf16" and device.type == "cuda"
+
+
 def _memory_format(precision: str, device, x):
-    """``x`` in channels-last order for a ``bf16`` run on CUDA (cuDNN's fast layout), else ``x``."""
+    """``x`` in channels-last order where :func:`_channels_last` says so, else ``x``."""
     import torch
 
-    if precision == "bf16" and device.type == "cuda":
-        return x.contiguous(memory_format=torch.channels_last)
-    return x
+    return x.contiguous(memory_format=torch.channels_last) if _channels_last(precision, device) else x
 
 
 @contextlib.contextmanager
@@ -259,7 +262,7 @@ def train_mapping(
     ):
         torch.manual_seed(cfg.seed)
         model = build_mapping_model(cfg.model).to(device)
-        if cfg.precision == "bf16" and device.type == "cuda":
+        if _channels_last(cfg.precision, device):
             model = model.to(memory_format=torch.channels_last)
         opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
         start, dm, history, seconds = 0, cfg.dm_start, [], 0.0
