@@ -403,9 +403,10 @@ class ClothWorld:
             self.step_frame()
 
     def graph(self, self_contact: bool = True):
-        """The captured frame, captured on first use; ``self_contact`` is the gate's state
-        (``True``: the world's own solver, with self-contact if the scene has it; ``False``:
-        the gate's solver without it).
+        """The captured frame for one state of the self-contact gate, captured on first use.
+
+        ``self_contact`` is the gate's state (``True``: the world's own solver, with self-contact
+        if the scene has it; ``False``: the gate's solver without it).
 
         Capture it from the thread that built the world before stepping from other threads
         (:func:`clothlab.platform.batch.run_lockstep` does): CUDA stream capture is tied to

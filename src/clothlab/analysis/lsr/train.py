@@ -173,7 +173,9 @@ def _memory_format(precision: str, device, x):
     """``x`` in channels-last order where :func:`_channels_last` says so, else ``x``."""
     import torch
 
-    return x.contiguous(memory_format=torch.channels_last) if _channels_last(precision, device) else x
+    if not _channels_last(precision, device):
+        return x
+    return x.contiguous(memory_format=torch.channels_last)
 
 
 @contextlib.contextmanager
