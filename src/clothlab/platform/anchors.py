@@ -6,7 +6,8 @@ frame between the frame's start and end targets. This is how the start configura
 before robots exist; the robots' grasp model replaces it.
 
 Anchors live in fixed-capacity slot arrays so that a captured graph stays valid when anchors are
-added, moved or released: those operations only write into the slots.
+added, moved or released: those operations only write into the slots, on the host; the world
+copies them to the device once a frame, before it steps (:meth:`AnchorSlots.upload`).
 """
 
 from __future__ import annotations
@@ -58,6 +59,7 @@ class AnchorSlots:
         self.vertex = wp.array(self._vertex, dtype=wp.int32, device=device)
         self.start = wp.array(self._start, dtype=wp.vec3, device=device)
         self.end = wp.array(self._end, dtype=wp.vec3, device=device)
+        self._dirty_vertex = self._dirty_targets = False
         self.groups: dict[str, np.ndarray] = {}
         """Anchor name → slot indices."""
 
@@ -77,26 +79,27 @@ class AnchorSlots:
         self._start[slots] = targets
         self._end[slots] = targets
         self.groups[name] = slots
-        self._upload()
+        self._dirty_vertex = self._dirty_targets = True
 
     def move(self, name: str, targets: np.ndarray) -> None:
         """Set the end-of-frame targets ``(k, 3)`` of anchor ``name`` (start = previous end)."""
         slots = self._slots(name)
         self._start[slots] = self._end[slots]
         self._end[slots] = targets
-        self._upload()
+        self._dirty_targets = True
 
     def hold(self) -> None:
         """Make every anchor stay at its last target during the next frame."""
-        self._start[:] = self._end
-        self._upload()
+        if not np.array_equal(self._start, self._end):
+            self._start[:] = self._end
+            self._dirty_targets = True
 
     def release(self, name: str) -> np.ndarray:
         """Free anchor ``name``; returns the vertices it held."""
         slots = self.groups.pop(self._check(name))
         vertices = self._vertex[slots].copy()
         self._vertex[slots] = -1
-        self._upload()
+        self._dirty_vertex = True
         return vertices
 
     def vertices(self, name: str) -> np.ndarray:
@@ -106,6 +109,15 @@ class AnchorSlots:
     def targets(self, name: str) -> np.ndarray:
         """Current end-of-frame targets of anchor ``name``."""
         return self._end[self._slots(name)].copy()
+
+    def upload(self) -> None:
+        """Copy the slots changed since the last upload to the device (before a frame steps)."""
+        if self._dirty_vertex:
+            self.vertex.assign(self._vertex)
+        if self._dirty_targets:
+            self.start.assign(self._start)
+            self.end.assign(self._end)
+        self._dirty_vertex = self._dirty_targets = False
 
     def launch(self, alpha: float, frame_dt: float, state_a, state_b) -> None:
         """Write the anchored positions at fraction ``alpha`` of the frame into both states."""
@@ -130,8 +142,3 @@ class AnchorSlots:
 
     def _slots(self, name: str) -> np.ndarray:
         return self.groups[self._check(name)]
-
-    def _upload(self) -> None:
-        self.vertex.assign(self._vertex)
-        self.start.assign(self._start)
-        self.end.assign(self._end)

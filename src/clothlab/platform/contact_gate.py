@@ -61,7 +61,11 @@ class ContactGate:
         reach = adj
         for _ in range(self.hops - 1):
             reach = (reach @ adj).astype(bool)
-        self._reach = reach.tocsr()
+        coo = reach.tocoo()
+        upper = coo.row < coo.col  # query_pairs gives i < j
+        self._n = n
+        self._reach_keys = np.sort(coo.row[upper].astype(np.int64) * n + coo.col[upper])
+        """Sorted ``i * n + j`` (``i < j``) of the vertex pairs at most ``hops`` edges apart."""
         self._open_for = 0
         self.near_pairs = 0
         """Near pairs found by the last :meth:`update`."""
@@ -81,8 +85,10 @@ class ContactGate:
         pairs = cKDTree(positions).query_pairs(self.distance_m, output_type="ndarray")
         if not len(pairs):
             return 0
-        close_on_mesh = np.asarray(self._reach[pairs[:, 0], pairs[:, 1]]).ravel()
-        return int((~close_on_mesh).sum())
+        keys = pairs[:, 0].astype(np.int64) * self._n + pairs[:, 1]
+        at = np.searchsorted(self._reach_keys, keys)
+        at[at == len(self._reach_keys)] = 0
+        return int((self._reach_keys[at] != keys).sum())
 
     def update(self, positions: np.ndarray) -> bool:
         """Is self-contact needed for the next frame, the cloth being at ``positions``?"""

@@ -75,6 +75,13 @@ class SensorFT:
         self._queue: list[tuple[np.ndarray, float]] = []
         self.last_valid = True
         """Whether the last reading is free of invalid inputs, within the force noise."""
+        c = cfg  # per-sample constants, computed once
+        self._alpha = (
+            None if c.lowpass_hz is None else 1.0 - np.exp(-2.0 * np.pi * c.lowpass_hz / c.rate_hz)
+        )
+        self._delay = round(c.delay_s * c.rate_hz)
+        self._bias = np.concatenate((c.force_bias_n, c.torque_bias_nm)).astype(float)
+        self._lim = np.repeat([c.force_range_n, c.torque_range_nm], 3).astype(float)
 
     def read(self, true_wrench: np.ndarray, valid: bool = True) -> np.ndarray:
         """One sample: ``(6,)`` force [N] and torque [N·m] in the sensor frame.
@@ -84,11 +91,10 @@ class SensorFT:
             valid: Whether ``true_wrench`` is a reading (a converged solve); see the module
                 docstring for what an invalid one does to the readings after it.
         """
-        c = self.cfg
+        c, alpha = self.cfg, self._alpha
         w = np.asarray(true_wrench, dtype=float)
         bad = 0.0 if valid else float(np.linalg.norm(w[:3]))
-        if c.lowpass_hz is not None:
-            alpha = 1.0 - np.exp(-2.0 * np.pi * c.lowpass_hz / c.rate_hz)
+        if alpha is not None:
             first = self._filtered is None
             self._filtered = w if first else self._filtered + alpha * (w - self._filtered)
             self._tainted = bad if first else (1.0 - alpha) * self._tainted + alpha * bad
@@ -96,18 +102,19 @@ class SensorFT:
         else:
             self._tainted = bad
         self._queue.append((w, self._tainted))
-        delay = round(c.delay_s * c.rate_hz)
+        delay = self._delay
         w, tainted = self._queue[0] if len(self._queue) > delay else (np.zeros(6), 0.0)
         if len(self._queue) > delay:
             self._queue.pop(0)
         self.last_valid = tainted <= max(c.force_noise_std_n, 1e-6)
-        noise = np.r_[
-            self.rng.normal(0.0, c.force_noise_std_n, 3),
-            self.rng.normal(0.0, c.torque_noise_std_nm, 3),
-        ]
-        out = w + noise + np.r_[c.force_bias_n, c.torque_bias_nm]
-        lim = np.r_[[c.force_range_n] * 3, [c.torque_range_nm] * 3]
-        return np.clip(out, -lim, lim)
+        noise = np.concatenate(
+            (
+                self.rng.normal(0.0, c.force_noise_std_n, 3),
+                self.rng.normal(0.0, c.torque_noise_std_nm, 3),
+            )
+        )
+        out = w + noise + self._bias
+        return np.clip(out, -self._lim, self._lim)
 
 
 def wrench_on_hand(eq, group: str, sensor_p: np.ndarray, sensor_r: np.ndarray) -> np.ndarray:

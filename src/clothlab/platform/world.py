@@ -372,8 +372,10 @@ class ClothWorld:
         self._robots_moving = bool(np.any(qd != 0.0))
         self.model.joint_q.assign(self._joint_q.astype(np.float32))
         self.model.joint_qd.assign(_free_safe_qd(qd, self.model).astype(np.float32))
-        for state in (self.state_0, self.state_1):
-            self._newton.eval_fk(self.model, self.model.joint_q, self.model.joint_qd, state)
+        s0, s1 = self.state_0, self.state_1
+        self._newton.eval_fk(self.model, self.model.joint_q, self.model.joint_qd, s0)
+        self._wp.copy(s1.body_q, s0.body_q)  # both states, as one FK each would (one launch)
+        self._wp.copy(s1.body_qd, s0.body_qd)
         self._body_q = None
         self._joint_q_prev = self._joint_q.copy()
         self._robots_dirty = False
@@ -384,6 +386,7 @@ class ClothWorld:
             self._robots_dirty = True  # no new command: the robots stopped, zero velocity
         self._update_robots()
         self._commanded = False
+        self.anchors.upload()
         contact = True
         if self._gate is not None:
             contact = self._gate.update(self.state_0.particle_q.numpy())

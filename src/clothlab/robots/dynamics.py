@@ -41,6 +41,15 @@ _BASE_NAMES = ("base_x", "base_y", "base_yaw")
 _EYE6 = np.eye(6)
 
 
+def wrench_map(jac: np.ndarray, damping: float = WRENCH_DAMPING) -> np.ndarray:
+    """The damped pseudo-inverse ``(J Jᵀ + λ² I)⁻¹ J`` (6, nv): ``[F; T] = W τ_ext``.
+
+    One factorisation serves every ``τ_ext`` at the same configuration (the control ticks of a
+    frame); :meth:`RobotDynamics.wrench_from_torques` applies it.
+    """
+    return np.linalg.solve(jac @ jac.T + damping**2 * _EYE6, jac)
+
+
 def _load_reduced_model(spec: RobotSpec) -> pin.Model:
     """Load ``spec.urdf`` and lock every joint that is not an arm joint at zero (neutral)."""
     path = robots_dir() / spec.urdf
@@ -242,9 +251,7 @@ class RobotDynamics:
             Force (3,) [N] and torque about the frame origin (3,) [N·m] exerted ON the robot,
             in world axes.
         """
-        jac = self.jacobian(q, frame)
-        tau = self._vector(tau_ext, "tau_ext")
-        wrench = np.linalg.solve(jac @ jac.T + damping**2 * _EYE6, jac @ tau)
+        wrench = wrench_map(self.jacobian(q, frame), damping) @ self._vector(tau_ext, "tau_ext")
         return wrench[:3], wrench[3:]
 
     def external_torques(

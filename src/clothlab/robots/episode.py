@@ -172,21 +172,33 @@ class Episode:
         joints = get_robot(self.world.member(prefix).robot).arm_joints
         self.world.set_joint_positions(prefix, dict(zip(joints, qva[0], strict=True)))
 
-    def _joint_torques(self, prefix: str, force: np.ndarray, torque: np.ndarray):
+    def _arm_terms(self) -> dict:
+        """Per arm with dynamics: this frame's inverse dynamics, F/T-frame Jacobian and wrench map.
+
+        The frame's control ticks share the configuration, so they share these.
+        """
+        from clothlab.robots.dynamics import wrench_map
+
+        out = {}
+        for prefix, dyn in self.dynamics.items():
+            q, qd, qdd = self.state[prefix]
+            jac = dyn.jacobian(q, dyn.spec.ft_frame)
+            out[prefix] = (dyn.inverse_dynamics(q, qd, qdd), jac, wrench_map(jac))
+        return out
+
+    def _joint_torques(self, terms: tuple, force: np.ndarray, torque: np.ndarray):
         """Measured joint torques and the end-effector force estimated back from them.
 
         The arm is position-controlled: its actuators produce what the commanded motion needs
         (inverse dynamics) against the cloth's wrench on the hand, ``τ = RNEA(q, q̇, q̈) − Jᵀ w``;
         the estimate inverts that as the paper's dressing baseline did,
-        ``F̂ = pinv(Jᵀ) (RNEA − τ_measured)`` at the F/T frame (world axes).
+        ``F̂ = pinv(Jᵀ) (RNEA − τ_measured)`` at the F/T frame (world axes). ``terms`` are the
+        arm's entry of :meth:`_arm_terms`.
         """
-        dyn, (q, qd, qdd) = self.dynamics[prefix], self.state[prefix]
-        frame = dyn.spec.ft_frame
-        jac = dyn.jacobian(q, frame)
-        tau = dyn.inverse_dynamics(q, qd, qdd) - jac.T @ np.r_[force, torque]
+        rnea, jac, to_wrench = terms
+        tau = rnea - jac.T @ np.r_[force, torque]
         tau = tau + self._rng.normal(0.0, self.joint_torque.noise_std_nm, tau.shape)
-        estimate, _ = dyn.wrench_from_torques(q, dyn.external_torques(q, qd, qdd, tau), frame)
-        return tau, estimate
+        return tau, (to_wrench @ (rnea - tau))[:3]
 
     def _frame(self) -> None:
         for hand in self.hands.values():
@@ -260,8 +272,9 @@ class Episode:
             if held and hand.check_slip(eq.forces_N[hand.anchor_name], margin):
                 self.event("slip", member=prefix, bound_n=hand.bound_n, converged=eq.converged)
         ticks, dt = w.clock.ticks_per_frame, w.clock.control_dt_s
+        arms = self._arm_terms()
         for k in range(ticks):  # every control tick is a sensor sample (1 kHz)
-            self.last_sample = self._tick(truth, eq)
+            self.last_sample = self._tick(truth, eq, arms)
             self.rec.add_sample(w.time_s - (ticks - 1 - k) * dt, **self.last_sample)
 
     def _motion(self) -> tuple[np.ndarray, np.ndarray]:
@@ -279,8 +292,11 @@ class Episode:
             return v, np.zeros_like(v)
         return self._v_before, (v - self._v_before) / w.clock.frame_dt_s
 
-    def _tick(self, truth: dict, eq) -> dict:
-        """One control tick's readings of every hand's sensors from the frame's true wrenches."""
+    def _tick(self, truth: dict, eq, arms: dict) -> dict:
+        """One control tick's readings of every hand's sensors from the frame's true wrenches.
+
+        ``arms``: :meth:`_arm_terms` of the frame.
+        """
         samples = {}
         solved = bool(eq.converged) if eq else True  # nothing held: the true wrench is zero
         for prefix, (r, true) in truth.items():
@@ -288,8 +304,8 @@ class Episode:
             samples[f"ft_{prefix}"] = reading
             samples[f"ft_force_world_{prefix}"] = r @ reading[:3]
             samples[f"true_force_world_{prefix}"] = r @ true[:3]
-            if prefix in self.dynamics:
-                tau, estimate = self._joint_torques(prefix, r @ true[:3], r @ true[3:])
+            if prefix in arms:
+                tau, estimate = self._joint_torques(arms[prefix], r @ true[:3], r @ true[3:])
                 samples[f"tau_{prefix}"] = tau
                 samples[f"ee_force_estimate_world_{prefix}"] = estimate
         if self.head is not None:  # the cloth's force on the head (a load cell in its stand)
