@@ -6,9 +6,10 @@ import pytest
 from clothlab.cloth.objects import custom_object, get_object
 from clothlab.cloth.resolution import get_resolution
 from clothlab.cloth.settle import cloth_mesh
+from clothlab.platform.elastic64 import Elastic64
 from clothlab.platform.equilibrium import EquilibriumSolver
 from clothlab.platform.scene import SceneCfg
-from clothlab.platform.stiffness import coupling_graph, distance2_colouring
+from clothlab.platform.stiffness import StiffnessFD, coupling_graph, distance2_colouring
 from clothlab.platform.world import ClothWorld
 
 
@@ -54,3 +55,20 @@ def test_stiffness_is_symmetric_and_kept_for_the_same_positions(crumpled):
     assert solver.stiffness(pos.copy()) is k  # same state: no new assembly
     dense = k.toarray()
     assert np.abs(dense - dense.T).max() < 2e-3 * np.abs(dense).max()  # a conservative force
+
+
+def test_bending_blocks_match_the_float64_bending_hessian(crumpled):
+    """The bending part alone (the membrane dominates the whole matrix's comparison above)."""
+    solver, pos = crumpled
+    model = solver.world.model
+    stiffness = StiffnessFD(model, solver.world.device, 1e-5, 2e-3)
+    stiffness(pos)
+    cols = stiffness._edge_out.numpy()  # [edge, a, b, d] = column d of vertex b: ∂f_a/∂x_b[d]
+    mine = -cols.transpose(0, 1, 4, 2, 3).reshape(len(cols), 12, 12).astype(np.float64)
+    e, props = model.edge_indices.numpy(), model.edge_bending_properties.numpy()
+    used = (e[:, 0] >= 0) & (e[:, 1] >= 0) & (props[:, 0] > 0.0)
+    reference = Elastic64(model, model.particle_count).element_hessians(pos)[1]
+    scale = np.abs(reference).max()
+    assert scale > 0.0 and used.sum() == len(reference) > 10  # bent: the blocks are loaded
+    assert np.abs(mine[used] - reference).max() < 1e-2 * scale  # float32 differences
+    assert not np.abs(mine[~used]).any()  # boundary edges bend nothing

@@ -28,7 +28,8 @@ from clothlab.platform.engine import import_newton
 
 wp, _newton = import_newton()
 from newton._src.solvers.vbd.particle_vbd_kernels import (  # noqa: E402
-    evaluate_dihedral_angle_based_bending_force_hessian,
+    compute_angle_derivative,
+    compute_normalized_vector_derivative,
     evaluate_neo_hookean_membrane_force_hessian,
 )
 
@@ -83,12 +84,48 @@ def _triangle_columns(
         out[t, a, b, d] = (fp - fm) / (2.0 * h)
 
 
+_Mat43 = wp.types.matrix(shape=(4, 3), dtype=wp.float32)
+
+
+@wp.func
+def _bending_forces(
+    x0: wp.vec3, x1: wp.vec3, x2: wp.vec3, x3: wp.vec3, k: float, rest_angle: float
+) -> _Mat43:
+    """Forces ``−k (θ − θ₀) ∂θ/∂x`` of a bending edge on its four vertices (rows).
+
+    Newton's dihedral bending force (``evaluate_dihedral_angle_based_bending_force_hessian``,
+    its damping left out), computed once for all four vertices: Newton's function returns one
+    vertex's force and recomputes every angle derivative for each. Vertex order as Newton's:
+    the two opposite vertices, then the edge.
+    """
+    f = _Mat43()
+    x02, x03, x13, x12, edge = x2 - x0, x3 - x0, x3 - x1, x2 - x1, x3 - x2
+    n1, n2 = wp.cross(x02, x03), wp.cross(x13, x12)
+    l1, l2, le = wp.length(n1), wp.length(n2), wp.length(edge)
+    if l1 < 1.0e-6 or l2 < 1.0e-6 or le < 1.0e-6:  # degenerate: no force, as Newton's
+        return f
+    n1h, n2h, eh = n1 / l1, n2 / l2, edge / le
+    sin_t, cos_t = wp.dot(wp.cross(n1h, n2h), eh), wp.dot(n1h, n2h)
+    de_dtheta = k * (wp.atan2(sin_t, cos_t) - rest_angle)
+    s1, s2, se, zero = wp.skew(n1h), wp.skew(n2h), wp.skew(edge), wp.mat33(0.0)
+    d1 = compute_normalized_vector_derivative(l1, n1h, se)
+    d2 = compute_normalized_vector_derivative(l2, n2h, -se)
+    f[0] = -de_dtheta * compute_angle_derivative(n1h, n2h, eh, d1, zero, sin_t, cos_t, s1, s2)
+    f[1] = -de_dtheta * compute_angle_derivative(n1h, n2h, eh, zero, d2, sin_t, cos_t, s1, s2)
+    d1 = compute_normalized_vector_derivative(l1, n1h, -wp.skew(x03))
+    d2 = compute_normalized_vector_derivative(l2, n2h, wp.skew(x13))
+    f[2] = -de_dtheta * compute_angle_derivative(n1h, n2h, eh, d1, d2, sin_t, cos_t, s1, s2)
+    d1 = compute_normalized_vector_derivative(l1, n1h, wp.skew(x02))
+    d2 = compute_normalized_vector_derivative(l2, n2h, -wp.skew(x12))
+    f[3] = -de_dtheta * compute_angle_derivative(n1h, n2h, eh, d1, d2, sin_t, cos_t, s1, s2)
+    return f
+
+
 @wp.kernel
 def _bending_columns(
     copies: wp.array2d(dtype=wp.vec3),
     colour: wp.array(dtype=wp.int32),
     h: float,
-    dt: float,
     edge_indices: wp.array2d(dtype=wp.int32),
     edge_rest_angles: wp.array(dtype=float),
     edge_rest_length: wp.array(dtype=float),
@@ -102,16 +139,14 @@ def _bending_columns(
     k = 6 * colour[edge_indices[e, b]] + 2 * d
     plus = copies[k]
     minus = copies[k + 1]
+    i0, i1, i2, i3 = edge_indices[e, 0], edge_indices[e, 1], edge_indices[e, 2], edge_indices[e, 3]
+    ke, rest = stiffness * edge_rest_length[e], edge_rest_angles[e]
+    fp = _bending_forces(plus[i0], plus[i1], plus[i2], plus[i3], ke, rest)
+    fm = _bending_forces(minus[i0], minus[i1], minus[i2], minus[i3], ke, rest)
     for a in range(4):
-        fp, _hp = evaluate_dihedral_angle_based_bending_force_hessian(
-            e, a, plus, plus, edge_indices, edge_rest_angles, edge_rest_length, stiffness,
-            edge_bending_properties[e, 1], dt,
-        )  # fmt: skip
-        fm, _hm = evaluate_dihedral_angle_based_bending_force_hessian(
-            e, a, minus, minus, edge_indices, edge_rest_angles, edge_rest_length, stiffness,
-            edge_bending_properties[e, 1], dt,
-        )  # fmt: skip
-        out[e, a, b, d] = (fp - fm) / (2.0 * h)
+        out[e, a, b, d] = wp.vec3(fp[a, 0] - fm[a, 0], fp[a, 1] - fm[a, 1], fp[a, 2] - fm[a, 2]) / (
+            2.0 * h
+        )
 
 
 def coupling_graph(n: int, triangles: np.ndarray, bending_edges: np.ndarray):
@@ -232,7 +267,7 @@ class StiffnessFD:
         if self._edge_out.shape[0]:
             wp.launch(
                 _bending_columns, dim=(self._edge_out.shape[0], 4, 3),
-                inputs=[self._copies, self._colour, h, self._dt, m.edge_indices,
+                inputs=[self._copies, self._colour, h, m.edge_indices,
                         m.edge_rest_angle, m.edge_rest_length, m.edge_bending_properties],
                 outputs=[self._edge_out], device=dev,
             )  # fmt: skip
