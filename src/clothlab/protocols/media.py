@@ -27,14 +27,21 @@ def _fit(image: np.ndarray, side: int) -> np.ndarray:
 
 
 class VideoRecorder:
-    """Collects top-view frames during a trial (a callback of ``Episode.on_frame``).
+    """Records top-view frames during a trial (a callback of ``Episode.on_frame``) as an mp4.
+
+    Frames are encoded as they come, by one background thread (OpenCV releases the GIL while
+    it encodes), into a temporary file that :meth:`write` moves into place: the encoding
+    overlaps the simulation instead of following it, and no frame is kept in memory.
 
     Args:
         every_s: Time between frames [s].
     """
 
     def __init__(self, every_s: float = 0.1):
-        self.every_s, self.frames, self._next = every_s, [], 0.0
+        self.every_s, self._next = every_s, 0.0
+        self.frame_count = 0
+        self._size: tuple[int, int] | None = None  # (width, height), from the first frame
+        self._writer = self._pool = self._tmp = None
 
     def __call__(self, episode) -> None:
         """Grab a frame when it is due."""
@@ -50,32 +57,61 @@ class VideoRecorder:
             px = view.world_to_pixel(hand.tool_pose()[0][:2]) * image.shape[1] / view.image.shape[1]
             colour = (40, 40, 220) if hand.vertices.size else (60, 60, 60)
             _circle(image, px, colour)
-        self.frames.append(image)
+        self._add(image)
 
-    def write(self, path: Path) -> Path | None:
-        """Write the frames as an mp4; None when there are none.
+    def _add(self, image: np.ndarray) -> None:
+        import cv2
+
+        if self._writer is None:
+            self._open(image.shape[1], image.shape[0])
+        if image.shape[1::-1] != self._size:
+            image = cv2.resize(image, self._size)
+        self._pool.submit(self._writer.write, image)
+        self.frame_count += 1
+
+    def _open(self, width: int, height: int) -> None:
+        """Open the encoder and its thread for frames of ``width`` × ``height`` pixels.
 
         The codec is VP9 (``vp09``), which browsers play inside mp4, so the HTML report's
         ``<video>`` works; where OpenCV's FFmpeg cannot encode it, MPEG-4 Part 2 (``mp4v``),
         which desktop players handle but browsers do not.
         """
+        import tempfile
+        import weakref
+        from concurrent.futures import ThreadPoolExecutor
+
         import cv2
 
-        if not self.frames:
+        self._tmp = Path(tempfile.mkdtemp(prefix="clothlab-video-"))
+        weakref.finalize(self, _remove_tree, self._tmp)  # a trial that never writes it
+        self._size = (width, height)
+        for codec in ("vp09", "mp4v"):
+            writer = cv2.VideoWriter(str(self._tmp / "video.mp4"), cv2.VideoWriter_fourcc(*codec),
+                                     1 / self.every_s, self._size)  # fmt: skip
+            if writer.isOpened():
+                break
+        self._writer = writer
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="clothlab-video")
+
+    def write(self, path: Path) -> Path | None:
+        """Finish the video and move it to ``path``; None when no frame was recorded."""
+        if self._writer is None:
             return None
-        h, w = self.frames[0].shape[:2]
+        self._pool.shutdown(wait=True)
+        self._writer.release()
+        import shutil
+
         with atomic_path(path) as tmp:
-            tmp_mp4 = tmp.with_suffix(".mp4")
-            for codec in ("vp09", "mp4v"):
-                out = cv2.VideoWriter(str(tmp_mp4), cv2.VideoWriter_fourcc(*codec),
-                                      1 / self.every_s, (w, h))  # fmt: skip
-                if out.isOpened():
-                    break
-            for f in self.frames:
-                out.write(cv2.resize(f, (w, h)) if f.shape[:2] != (h, w) else f)
-            out.release()
-            tmp_mp4.replace(tmp)
+            shutil.move(self._tmp / "video.mp4", tmp)  # the temporary folder may be elsewhere
+        _remove_tree(self._tmp)
+        self._writer = None
         return path
+
+
+def _remove_tree(folder: Path) -> None:
+    import shutil
+
+    shutil.rmtree(folder, ignore_errors=True)
 
 
 def _circle(image: np.ndarray, px: np.ndarray, colour) -> None:
