@@ -35,6 +35,23 @@ def test_flat_and_hanging_cloth_is_not_near_itself_a_folded_one_is():
     assert gate.near(_folded(mesh, 0.75, 1.1 * gate.distance_m)) == 0  # the flap held above
 
 
+def test_near_counts_exactly_the_pairs_close_in_space_and_far_on_the_mesh():
+    from scipy.sparse.csgraph import shortest_path
+
+    mesh = rectangle_mesh(0.5, 0.3, 12)
+    gate = ContactGate.for_mesh(mesh, query_radius_m=0.006, hold_frames=0)
+    x = _folded(mesh, 0.75, 0.004)
+    e = mesh.edges()
+    n = mesh.vertex_count
+    adj = np.zeros((n, n))
+    adj[e[:, 0], e[:, 1]] = adj[e[:, 1], e[:, 0]] = 1.0
+    hops = shortest_path(adj, unweighted=True)  # edges between every two vertices
+    i, j = np.triu_indices(n, 1)
+    close = np.linalg.norm(x[i] - x[j], axis=1) < gate.distance_m
+    expected = int((close & (hops[i, j] > gate.hops)).sum())
+    assert expected > 0 and gate.near(x) == expected
+
+
 def test_the_gate_distance_covers_an_edge_and_the_query_radius():
     mesh = rectangle_mesh(0.5, 0.3, 12)
     cell = 0.5 / 12
