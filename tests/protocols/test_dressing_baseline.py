@@ -148,6 +148,47 @@ def test_the_descent_keeps_the_centred_position_not_the_heads():
     assert centres[-1][2] == pytest.approx(0.90)
 
 
+def test_the_floor_sweep_goes_to_each_side_and_back_at_the_floor_and_clears_the_head():
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg, head_distance
+    from clothlab.protocols.baselines.dressing import (
+        FINGER_HALF_WIDTH_M,
+        HAND_CAPSULE_OFFSET_M,
+        HAND_CAPSULE_RADIUS_M,
+        StrategyDressing,
+    )
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.wiggle_m, s.floor_sweep_m = 0.0, 0.03
+    goes, events = [], []
+    s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
+    s._too_strong = lambda trial: False
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        episode=SimpleNamespace(event=lambda kind, **d: events.append(kind), wait=lambda t: None),
+    )
+    start = np.array([*head.xy_m, 1.0])
+    assert s._descend(trial, head, 0.73, start, np.random.default_rng(0))
+    floor = goes[-4][0][2]
+    sweep = np.array([c for c, _ in goes[-3:]])
+    np.testing.assert_allclose(sweep[:, 1] - start[1], [-0.03, 0.03, 0.0], atol=1e-12)
+    np.testing.assert_allclose(sweep[:, [0, 2]], np.tile([start[0], floor], (3, 1)))
+    assert "floor_sweep" in events
+    lean = HAND_CAPSULE_OFFSET_M * np.array([np.sin(s.tilt_rad), 0.0, np.cos(s.tilt_rad)])
+    for centre, opening in goes[-3:]:  # off the axis, the hands are farther from the head
+        for side in (-1.0, 1.0):
+            tcp = centre + np.array([0.5 * side * opening, 0.0, 0.0])
+            capsule = tcp + lean * [side, 1.0, 1.0]
+            d_hand = head_distance(head, 0.73, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
+            d_tip = head_distance(head, 0.73, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
+            assert min(d_hand, d_tip) >= s.clearance_m - 1e-9
+
+
 @pytest.mark.parametrize("size", ["sh", "bh"])
 def test_the_descent_holds_the_collar_as_narrow_as_the_hands_clearing_the_head_allow(size):
     """Small head: the narrowest opening whose hands pass below the cut, where the collar held

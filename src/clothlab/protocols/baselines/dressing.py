@@ -129,6 +129,10 @@ class StrategyDressing(Strategy):
     """A restart first backs the team straight up in steps of this [m]."""
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
+    floor_sweep_m = 0.0
+    """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
+    back, so that each of the collar's free arcs in turn is pulled off the head and can drop
+    past its widest part [m]; 0: no sweep."""
     flat_pinch_height_m = 0.004
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
@@ -315,6 +319,14 @@ class StrategyDressing(Strategy):
             yaw = float(rng.normal(0.0, 0.5 * self.wiggle_yaw_rad))
             wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
             self._go(trial, centre + wiggle, opening, yaw)
+        if self.floor_sweep_m > 0.0:  # off the axis the hands are farther from the head
+            trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m)
+            for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
+                if self._too_strong(trial):
+                    trial.episode.event("dressing_restart", reason="force")
+                    return False
+                self._go(trial, centre + np.array([0.0, dy, 0.0]), opening, 0.0)
+                trial.episode.wait(self.step_s)
         return True
 
     def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
