@@ -144,9 +144,7 @@ def _bending_columns(
     fp = _bending_forces(plus[i0], plus[i1], plus[i2], plus[i3], ke, rest)
     fm = _bending_forces(minus[i0], minus[i1], minus[i2], minus[i3], ke, rest)
     for a in range(4):
-        out[e, a, b, d] = wp.vec3(fp[a, 0] - fm[a, 0], fp[a, 1] - fm[a, 1], fp[a, 2] - fm[a, 2]) / (
-            2.0 * h
-        )
+        out[e, a, b, d] = (fp[a] - fm[a]) / (2.0 * h)
 
 
 def coupling_graph(n: int, triangles: np.ndarray, bending_edges: np.ndarray):

@@ -41,7 +41,8 @@ class VideoRecorder:
         self.every_s, self._next = every_s, 0.0
         self.frame_count = 0
         self._size: tuple[int, int] | None = None  # (width, height), from the first frame
-        self._writer = self._pool = self._tmp = None
+        self._writer = self._pool = self._tmp = self._cleanup = None
+        self._pending: list = []  # the frames' encoding jobs, checked by write()
 
     def __call__(self, episode) -> None:
         """Grab a frame when it is due."""
@@ -66,7 +67,7 @@ class VideoRecorder:
             self._open(image.shape[1], image.shape[0])
         if image.shape[1::-1] != self._size:
             image = cv2.resize(image, self._size)
-        self._pool.submit(self._writer.write, image)
+        self._pending.append(self._pool.submit(self._writer.write, image))
         self.frame_count += 1
 
     def _open(self, width: int, height: int) -> None:
@@ -76,6 +77,7 @@ class VideoRecorder:
         ``<video>`` works; where OpenCV's FFmpeg cannot encode it, MPEG-4 Part 2 (``mp4v``),
         which desktop players handle but browsers do not.
         """
+        import shutil
         import tempfile
         import weakref
         from concurrent.futures import ThreadPoolExecutor
@@ -83,7 +85,8 @@ class VideoRecorder:
         import cv2
 
         self._tmp = Path(tempfile.mkdtemp(prefix="clothlab-video-"))
-        weakref.finalize(self, _remove_tree, self._tmp)  # a trial that never writes it
+        # removed by write(), or when the recorder goes (a trial that never writes its video)
+        self._cleanup = weakref.finalize(self, shutil.rmtree, self._tmp, ignore_errors=True)
         self._size = (width, height)
         for codec in ("vp09", "mp4v"):
             writer = cv2.VideoWriter(str(self._tmp / "video.mp4"), cv2.VideoWriter_fourcc(*codec),
@@ -95,23 +98,19 @@ class VideoRecorder:
 
     def write(self, path: Path) -> Path | None:
         """Finish the video and move it to ``path``; None when no frame was recorded."""
+        import shutil
+
         if self._writer is None:
             return None
         self._pool.shutdown(wait=True)
         self._writer.release()
-        import shutil
-
+        for job in self._pending:
+            job.result()  # an encoding error surfaces here, not as a short video
         with atomic_path(path) as tmp:
             shutil.move(self._tmp / "video.mp4", tmp)  # the temporary folder may be elsewhere
-        _remove_tree(self._tmp)
-        self._writer = None
+        self._cleanup()
+        self._writer, self._pending = None, []
         return path
-
-
-def _remove_tree(folder: Path) -> None:
-    import shutil
-
-    shutil.rmtree(folder, ignore_errors=True)
 
 
 def _circle(image: np.ndarray, px: np.ndarray, colour) -> None:
