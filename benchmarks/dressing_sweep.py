@@ -1,0 +1,55 @@
+"""One trial of a dressing run again, with the baseline's floor sweep set (docs/dressing.md).
+
+Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start, shirt, head,
+seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep``, writes the trial's folder
+under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
+a trial is deterministic, so everything before the descent repeats the original trial.
+
+Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 --out DIR``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def main() -> None:
+    """Parse, run the trial, print."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", type=Path, required=True, help="a dressing run folder (run.json)")
+    ap.add_argument("--trial", type=int, required=True, help="which of its trials")
+    ap.add_argument("--sweep", type=float, required=True, help="floor sweep each way [m]")
+    ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
+    a = ap.parse_args()
+    from clothlab.platform.recording import read_recording
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.runner import RunCfg, run_trial, trial_dir
+
+    if not (a.run / "run.json").is_file():
+        ap.error(f"{a.run} has no run.json: not a protocol run folder")
+    config = json.loads((a.run / "run.json").read_text())["config"]
+    if config["task"] != "dressing":
+        ap.error(f"{a.run} is a {config['task']} run, not a dressing run")
+    if not 1 <= a.trial <= config["trials"]:
+        ap.error(f"--trial must be between 1 and {config['trials']}")
+    if a.sweep < 0.0:
+        ap.error(f"--sweep must be at least 0, got {a.sweep}")
+    if config.get("tshirt_measures") is not None:
+        config["tshirt_measures"] = tuple(config["tshirt_measures"])
+    StrategyDressing.floor_sweep_m = a.sweep
+    segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
+    rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
+    ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]
+    hx, hy = rec.meta["head"]["xy_m"]
+    radial = np.hypot(ring[:, 0] - hx, ring[:, 1] - hy)
+    print(f"MAN {segment['phases']['MAN']}; " + "; ".join(segment["notes"]))
+    print(f"neck ring z {ring[:, 2].min():.3f}–{ring[:, 2].max():.3f} m, "
+          f"{radial.min():.3f}–{radial.max():.3f} m from the head's axis")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
