@@ -1,11 +1,13 @@
-"""One trial of a dressing run again, with the baseline's floor sweep set (docs/dressing.md).
+"""One dressing trial again, with the baseline's floor sweep and pull set (docs/dressing.md).
 
 Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start, shirt, head,
-seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep``, writes the trial's folder
+seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
+``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial.
 
-Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 --out DIR``.
+Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 [--pull 0.05]
+--out DIR``.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ def main() -> None:
     ap.add_argument("--run", type=Path, required=True, help="a dressing run folder (run.json)")
     ap.add_argument("--trial", type=int, required=True, help="which of its trials")
     ap.add_argument("--sweep", type=float, required=True, help="floor sweep each way [m]")
+    ap.add_argument("--pull", type=float, default=0.0, help="pull below the cut plane [m]")
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -36,11 +39,11 @@ def main() -> None:
         ap.error(f"{a.run} is a {config['task']} run, not a dressing run")
     if not 1 <= a.trial <= config["trials"]:
         ap.error(f"--trial must be between 1 and {config['trials']}")
-    if a.sweep < 0.0:
-        ap.error(f"--sweep must be at least 0, got {a.sweep}")
+    if a.sweep < 0.0 or a.pull < 0.0:
+        ap.error(f"--sweep and --pull must be at least 0, got {a.sweep} and {a.pull}")
     if config.get("tshirt_measures") is not None:
         config["tshirt_measures"] = tuple(config["tshirt_measures"])
-    StrategyDressing.floor_sweep_m = a.sweep
+    StrategyDressing.floor_sweep_m, StrategyDressing.floor_pull_m = a.sweep, a.pull
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
     rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]

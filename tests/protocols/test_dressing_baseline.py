@@ -148,18 +148,32 @@ def test_the_descent_keeps_the_centred_position_not_the_heads():
     assert centres[-1][2] == pytest.approx(0.90)
 
 
+def _hands_clear(s, head, centre, opening) -> bool:
+    from clothlab.platform.head_scene import head_distance
+    from clothlab.protocols.baselines.dressing import (
+        FINGER_HALF_WIDTH_M,
+        HAND_CAPSULE_OFFSET_M,
+        HAND_CAPSULE_RADIUS_M,
+    )
+
+    lean = HAND_CAPSULE_OFFSET_M * np.array([np.sin(s.tilt_rad), 0.0, np.cos(s.tilt_rad)])
+    for side in (-1.0, 1.0):
+        tcp = np.asarray(centre, float) + np.array([0.5 * side * opening, 0.0, 0.0])
+        capsule = tcp + lean * [side, 1.0, 1.0]
+        d_hand = head_distance(head, 0.73, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
+        d_tip = head_distance(head, 0.73, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
+        if min(d_hand, d_tip) < s.clearance_m - 1e-9:
+            return False
+    return True
+
+
 def test_the_floor_sweep_goes_to_each_side_and_back_at_the_floor_and_clears_the_head():
     from types import SimpleNamespace
 
     from clothlab.cloth.tshirt import get_tshirt
     from clothlab.platform.head import HeadCfg
-    from clothlab.platform.head_scene import HeadPlacementCfg, head_distance
-    from clothlab.protocols.baselines.dressing import (
-        FINGER_HALF_WIDTH_M,
-        HAND_CAPSULE_OFFSET_M,
-        HAND_CAPSULE_RADIUS_M,
-        StrategyDressing,
-    )
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
@@ -179,14 +193,55 @@ def test_the_floor_sweep_goes_to_each_side_and_back_at_the_floor_and_clears_the_
     np.testing.assert_allclose(sweep[:, 1] - start[1], [-0.03, 0.03, 0.0], atol=1e-12)
     np.testing.assert_allclose(sweep[:, [0, 2]], np.tile([start[0], floor], (3, 1)))
     assert "floor_sweep" in events
-    lean = HAND_CAPSULE_OFFSET_M * np.array([np.sin(s.tilt_rad), 0.0, np.cos(s.tilt_rad)])
     for centre, opening in goes[-3:]:  # off the axis, the hands are farther from the head
-        for side in (-1.0, 1.0):
-            tcp = centre + np.array([0.5 * side * opening, 0.0, 0.0])
-            capsule = tcp + lean * [side, 1.0, 1.0]
-            d_hand = head_distance(head, 0.73, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
-            d_tip = head_distance(head, 0.73, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
-            assert min(d_hand, d_tip) >= s.clearance_m - 1e-9
+        assert _hands_clear(s, head, centre, opening)
+
+
+@pytest.mark.parametrize("size", ["sh", "bh"])
+def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the_head(size):
+    """Small head: from the floor the team opens to 1.05 A at the same height, then goes down in
+    2 cm steps to the pull depth below the cut, every pose clear of the head. Big head: the
+    opened hands do not clear it below the floor, so the team stays and says so."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size=size, neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.wiggle_m, s.floor_pull_m = 0.0, 0.05
+    goes, events = [], []
+    s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
+    s._too_strong = lambda trial: False
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        episode=SimpleNamespace(
+            event=lambda kind, **d: events.append((kind, d)), wait=lambda t: None
+        ),
+    )
+    start = np.array([*head.xy_m, 1.0])
+    assert s._descend(trial, head, 0.73, start, np.random.default_rng(0))
+    pull = [d for kind, d in events if kind == "floor_pull"]
+    assert len(pull) == 1
+    descent = next(d for kind, d in events if kind == "descent")
+    cut = head.planes(0.73)["cut"]
+    wide = s.stretch * shirt.neck_width_m
+    if size == "bh":
+        assert pull[0]["skipped"] and goes[-1][0][2] == pytest.approx(descent["floor_m"])
+        return
+    assert not pull[0]["skipped"] and pull[0]["z_m"] == pytest.approx(cut - 0.05)
+    i = next(k for k, (_, opening) in enumerate(goes) if opening == pytest.approx(wide))
+    opened, down = goes[i], goes[i + 1 :]
+    assert opened[0][2] == pytest.approx(descent["floor_m"])  # opens where the descent ended
+    z = np.array([c[2] for c, _ in down])
+    assert np.all(np.diff(np.r_[opened[0][2], z]) >= -0.02 - 1e-12) and np.all(np.diff(z) < 0)
+    assert z[-1] == pytest.approx(cut - 0.05)
+    for centre, opening in [opened, *down]:
+        assert opening == pytest.approx(wide) and _hands_clear(s, head, centre, opening)
+    assert not _hands_clear(s, head, down[-1][0], descent["opening_m"])  # why it must open
 
 
 @pytest.mark.parametrize("size", ["sh", "bh"])

@@ -16,7 +16,9 @@ effectors as a team — a centroid and a formation — and this counterpart foll
    stretches back open. When both halves show more than ``free_fraction`` of their area free,
    the team moves down, wiggling, to the lowest height its hands can reach without touching
    the head (computed from the head's known shape), and lets go; the shirt slides the rest of
-   the way down under its weight.
+   the way down under its weight. Two optional steps come before letting go, both off by
+   default: a sweep to either side at the floor (``floor_sweep_m``), and a pull further down
+   with the formation opened (``floor_pull_m``).
 4. **Restart.** An end-effector force above ``force_limit_n``, or a dressing step that runs out
    of time, sends the team back to the pre-position to start again from 2 (up to
    ``attempts`` times).
@@ -133,6 +135,11 @@ class StrategyDressing(Strategy):
     """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
     back, so that each of the collar's free arcs in turn is pulled off the head and can drop
     past its widest part [m]; 0: no sweep."""
+    floor_pull_m = 0.0
+    """After the floor (and its sweep), the team opens to ``stretch`` times the neck width, where
+    the hands pass beside the head lower down, and goes down to this far below the head's cut
+    plane before letting go, pulling the collar past the head's lower half [m]; 0: lets go at
+    the floor."""
     flat_pinch_height_m = 0.004
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
@@ -327,6 +334,35 @@ class StrategyDressing(Strategy):
                     return False
                 self._go(trial, centre + np.array([0.0, dy, 0.0]), opening, 0.0)
                 trial.episode.wait(self.step_s)
+        if self.floor_pull_m > 0.0:
+            return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m)
+        return True
+
+    def _pull_down(self, trial: TrialRun, head, table_z: float, centre, neck_w: float) -> bool:
+        """From the floor, open to ``stretch`` and go down to ``floor_pull_m`` below the cut.
+
+        The descent's narrow formation keeps the hands above the cut plane (they would meet the
+        head's lower half); opened to ``stretch`` they pass beside it further down. The team
+        opens at the floor first (the hands move away from the head), then goes down in 2 cm
+        steps, as far as the opened hands clear the head. Where they do not clear it even at
+        the floor (the big head), the team stays. True unless a force restarts the attempt.
+        """
+        centre = np.array(centre, dtype=float)
+        wide = self.stretch * neck_w
+        target = max(head.planes(table_z)["cut"] - self.floor_pull_m,
+                     self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
+        if target >= centre[2] - 1e-6:
+            trial.episode.event("floor_pull", opening_m=wide, z_m=float(centre[2]), skipped=True)
+            return True
+        trial.episode.event("floor_pull", opening_m=wide, z_m=float(target), skipped=False)
+        self._go(trial, centre, wide, 0.0)
+        while centre[2] > target + 1e-6:
+            if self._too_strong(trial):
+                trial.episode.event("dressing_restart", reason="force")
+                return False
+            centre[2] = max(centre[2] - 0.02, target)
+            self._go(trial, centre, wide, 0.0)
+        trial.episode.wait(self.step_s)
         return True
 
     def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
