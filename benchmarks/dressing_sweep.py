@@ -2,7 +2,8 @@
 
 Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start, shirt, head,
 seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
-``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), writes the trial's folder
+``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0) and, where ``--lift`` is given,
+``StrategyDressing.release_lift_m`` to it, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial.
 
@@ -26,6 +27,7 @@ def main() -> None:
     ap.add_argument("--trial", type=int, required=True, help="which of its trials")
     ap.add_argument("--sweep", type=float, required=True, help="floor sweep each way [m]")
     ap.add_argument("--pull", type=float, default=0.0, help="pull below the cut plane [m]")
+    ap.add_argument("--lift", type=float, default=None, help="release lift [m] (default 0.10)")
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -44,6 +46,10 @@ def main() -> None:
     if config.get("tshirt_measures") is not None:
         config["tshirt_measures"] = tuple(config["tshirt_measures"])
     StrategyDressing.floor_sweep_m, StrategyDressing.floor_pull_m = a.sweep, a.pull
+    if a.lift is not None:
+        if a.lift < 0.0:
+            ap.error(f"--lift must be at least 0, got {a.lift}")
+        StrategyDressing.release_lift_m = a.lift
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
     rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]

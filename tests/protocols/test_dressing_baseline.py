@@ -277,3 +277,30 @@ def test_the_descent_holds_the_collar_as_narrow_as_the_hands_clearing_the_head_a
 
     d = head.head.diameter_m  # the collar's clearance past the head, each side:
     assert (across(s.stretch * a) - d) / 2 < 0.005 < 0.01 < (across(opening) - d) / 2
+
+
+@pytest.mark.parametrize(("lift", "out"), [(0.10, 0.05), (0.0, 0.08)])
+def test_the_release_opens_both_hands_then_moves_them_up_and_out_by_the_set_amounts(lift, out):
+    from types import SimpleNamespace
+
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    s.release_lift_m, s.release_out_m = lift, out
+    hands = {m: SimpleNamespace(closed=True) for m in ("left", "right")}
+    tools = {"left": np.array([-0.08, -0.05, 0.85]), "right": np.array([0.08, -0.05, 0.85])}
+    calls = []
+    episode = SimpleNamespace(
+        hands=hands,
+        open=lambda m: (calls.append(("open", m)), setattr(hands[m], "closed", False)),
+        move=lambda poses: calls.append(("move", poses)),
+        wait=lambda t: calls.append(("wait", t)),
+    )
+    trial = SimpleNamespace(
+        episode=episode, observe=lambda: SimpleNamespace(tool_positions_m=tools)
+    )
+    s._release(trial)
+    assert [c[0] for c in calls] == ["open", "open", "move", "wait"]
+    poses = calls[2][1]
+    for m, sign in (("left", -1.0), ("right", 1.0)):
+        np.testing.assert_allclose(poses[m].position_m - tools[m], [sign * out, 0.0, lift])

@@ -131,6 +131,11 @@ class StrategyDressing(Strategy):
     """A restart first backs the team straight up in steps of this [m]."""
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
+    release_lift_m = 0.10
+    """After letting go, the hands go this far up ...  [m]"""
+    release_out_m = 0.05
+    """... and this far outwards along the formation, in one move [m]. Cloth lying on a hand
+    goes up with it; ``release_lift_m = 0`` moves the hands out level."""
     floor_sweep_m = 0.0
     """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
     back, so that each of the collar's free arcs in turn is pulled off the head and can drop
@@ -402,18 +407,20 @@ class StrategyDressing(Strategy):
         return [float(v) for v in halves]
 
     def _release(self, trial: TrialRun) -> None:
-        """Let go, lift the hands out of the way, let the shirt fall."""
+        """Let go, move the hands out of the way, let the shirt fall."""
         ep = trial.episode
         for m in ("left", "right"):
             if ep.hands[m].closed:
                 ep.open(m)
         obs = trial.observe()
         out = {"left": -1.0, "right": 1.0}
-        up = {m: team_pose(p + 0.10 * _Z + 0.05 * out[m] * np.array([1.0, 0, 0]),
-                           np.array([-out[m], 0.0, 0.0]), self.tilt_rad)
-              for m, p in obs.tool_positions_m.items()}  # fmt: skip
+        away = {}
+        for m, p in obs.tool_positions_m.items():
+            x_out = np.array([out[m], 0.0, 0.0])
+            target = p + self.release_lift_m * _Z + self.release_out_m * x_out
+            away[m] = team_pose(target, -x_out, self.tilt_rad)
         with contextlib.suppress(ClothlabError):  # else the hands stay; the shirt is free anyway
-            ep.move(up)
+            ep.move(away)
         ep.wait(self.release_wait_s)
 
     # -- cr, ft, fd -------------------------------------------------------------------------------
