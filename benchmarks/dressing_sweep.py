@@ -28,6 +28,8 @@ def main() -> None:
     ap.add_argument("--sweep", type=float, required=True, help="floor sweep each way [m]")
     ap.add_argument("--pull", type=float, default=0.0, help="pull below the cut plane [m]")
     ap.add_argument("--lift", type=float, default=None, help="release lift [m] (default 0.10)")
+    ap.add_argument("--snapshot-every", type=float, default=0.0, metavar="S",
+                    help="store the cloth's vertices every S s of simulated time")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -50,6 +52,7 @@ def main() -> None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
+    config["snapshot_every_s"] = a.snapshot_every
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
     rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]

@@ -85,3 +85,30 @@ def test_bad_run_configs_are_refused_with_the_choices():
                strategy="tablecloth-spread")  # fmt: skip
     with pytest.raises(ConfigError, match="does not do task 'towel'"):
         RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="tablecloth-spread")
+
+
+def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):
+    import numpy as np
+
+    from clothlab.platform.recording import read_recording
+
+    out, _, sheet = interrupted_then_resumed
+    plain = read_recording(trial_dir(out, 1) / "recording.h5")
+    code = main(["protocol", "run", "towel", "--start", "pg2", "--object", "towel-small",
+                 "--strategy", "idle", "--trials", "1", "--snapshot-every", "0.05", "--quiet",
+                 "--out", str(tmp_path)])  # fmt: skip
+    assert code == 0
+    rec = read_recording(trial_dir(tmp_path, 1) / "recording.h5")
+    again = json.loads((trial_dir(tmp_path, 1) / RESULT_FILE).read_text())
+    assert _stable(again) == _stable(sheet["trials"][0])
+    extra = np.setdiff1d(rec.snapshots_time_s, plain.snapshots_time_s)
+    span = rec.meta["sim_time_s"]
+    assert len(extra) >= round(span / 0.05) - 1 >= 3  # the idle trial lasts 0.2 s
+    np.testing.assert_allclose(np.diff(extra), 0.05, atol=0.0021)  # to the frame (2 ms)
+    assert np.all(np.diff(rec.snapshots_time_s) >= 0.0)
+    np.testing.assert_array_equal(rec.final["positions"], plain.final["positions"])
+    # not part of the run's identity: the folder resumes with another setting
+    assert run_subtask(_cfg(1), tmp_path)["trials"][0]["trial"] == 1
+    with pytest.raises(ConfigError, match="snapshot_every_s"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
+               snapshot_every_s=-1.0)  # fmt: skip

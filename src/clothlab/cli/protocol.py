@@ -52,6 +52,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--out", required=True, metavar="DIR", help="run folder")
     run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument(
+        "--snapshot-every", type=float, default=0.0, metavar="S",
+        help="also store the cloth's vertices in each recording every S seconds of simulated "
+        "time (default 0: only at the phase boundaries and the end)",
+    )  # fmt: skip
     add_executor_args(run, "trial")
     run.add_argument(
         "--batch", type=int, default=1, metavar="N",
@@ -118,7 +123,7 @@ def run_run(args: argparse.Namespace) -> int:
         task=args.task, start=args.start, object_name=obj,
         strategy=args.strategy or default_strategy(args.task), trials=args.trials,
         preset=args.preset, seed=args.seed, workers=args.workers, head=args.head,
-        tshirt_measures=measures,
+        tshirt_measures=measures, snapshot_every_s=args.snapshot_every,
     )  # fmt: skip
     bar = None
     if not args.quiet:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from clothlab.errors import ConfigError
 from clothlab.platform.atomic import atomic_path
 
 #: Largest side of a video frame [pixels] (the top view is scaled down to it).
@@ -24,6 +25,32 @@ def _fit(image: np.ndarray, side: int) -> np.ndarray:
         return image
     size = (max(2, int(w * scale) // 2 * 2), max(2, int(h * scale) // 2 * 2))
     return cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+
+
+class SnapshotRecorder:
+    """Stores cloth snapshots in a trial's recording (a callback of ``Episode.on_frame``).
+
+    The recording's ``/snapshots`` then hold the cloth's vertices every ``every_s`` of simulated
+    time besides the phase boundaries, for replaying or analysing a trial's course (about
+    5 kB a snapshot for a coarse T-shirt). Extra snapshots change no score: the judge reads the
+    snapshot at a phase's end, and one taken in the same frame holds the same positions.
+
+    Args:
+        every_s: Time between snapshots [s].
+    """
+
+    def __init__(self, every_s: float):
+        if not every_s > 0.0:
+            raise ConfigError(f"snapshot interval must be positive, got {every_s} s")
+        self.every_s, self._next = every_s, 0.0
+
+    def __call__(self, episode) -> None:
+        """Take a snapshot when one is due."""
+        w = episode.world
+        if w.time_s + 1e-9 < self._next:
+            return
+        self._next = w.time_s + self.every_s
+        episode.rec.add_snapshot(w.time_s, w.positions())
 
 
 class VideoRecorder:

@@ -61,6 +61,10 @@ class RunCfg:
     of the run's identity: a run resumes with any number) [-]."""
     video_every_s: float = 0.1
     """Time between video frames [s]."""
+    snapshot_every_s: float = 0.0
+    """Time between the cloth snapshots each trial's recording stores besides those at the
+    phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
+    of the run's identity: it changes no result) [s]."""
     head: str | None = None
     """Task 3: the head size (``sh``, ``bh``); None for the other tasks."""
     tshirt_measures: tuple[float, ...] | None = None
@@ -94,6 +98,8 @@ class RunCfg:
             )
         require_positive("trials", self.trials)
         require_positive("workers", self.workers)
+        if not self.snapshot_every_s >= 0.0:
+            raise ConfigError(f"snapshot_every_s must be >= 0, got {self.snapshot_every_s}")
         if self.seed < 0:
             raise ConfigError(f"seed must be >= 0, got {self.seed}")
 
@@ -190,7 +196,7 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     from clothlab.cloth.catalog import size_m
     from clothlab.platform.recording import read_recording, write_recording
     from clothlab.protocols.judge import judge_trial
-    from clothlab.protocols.media import VideoRecorder
+    from clothlab.protocols.media import SnapshotRecorder, VideoRecorder
     from clothlab.protocols.setup import trial_episode
     from clothlab.protocols.strategies import get_strategy
     from clothlab.protocols.strategy import Knowledge, TrialRun
@@ -207,6 +213,8 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     t_start = w.time_s
     video = VideoRecorder(cfg.video_every_s)
     ep.on_frame.append(video)
+    if cfg.snapshot_every_s > 0.0:
+        ep.on_frame.append(SnapshotRecorder(cfg.snapshot_every_s))
     knowledge = Knowledge(strategy.assumptions, w.cfg.table, obj, _cloth_pose(w), scene.head)
     run = TrialRun(ep, spec, cfg.start, knowledge, grasped)
     try:
@@ -311,7 +319,8 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
     path = out / RUN_FILE
     if path.exists() and not overwrite:
         old = json.loads(path.read_text())["config"]
-        now = {k: v for k, v in cfg.to_dict().items() if k not in ("trials", "workers")}
+        free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
+        now = {k: v for k, v in cfg.to_dict().items() if k not in free}
         # keys added since a run was written (Task 3's) read as their defaults
         same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None)
                 for k, v in now.items()}  # fmt: skip
