@@ -167,7 +167,10 @@ def _hands_clear(s, head, centre, opening) -> bool:
     return True
 
 
-def test_the_floor_sweep_goes_to_each_side_and_back_at_the_floor_and_clears_the_head():
+@pytest.mark.parametrize("sweep", [0.03, 0.08])
+def test_the_floor_sweep_steps_to_each_side_and_back_at_the_floor_clear_of_the_head(sweep):
+    """To -y, to +y, back: in steps of at most 2 cm (one joint-space move across the head bowed
+    a hand into it at 8 cm), pausing at each end and back on the axis."""
     from types import SimpleNamespace
 
     from clothlab.cloth.tshirt import get_tshirt
@@ -178,23 +181,34 @@ def test_the_floor_sweep_goes_to_each_side_and_back_at_the_floor_and_clears_the_
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
     s = StrategyDressing()
-    s.wiggle_m, s.floor_sweep_m = 0.0, 0.03
-    goes, events = [], []
-    s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
+    s.wiggle_m, s.floor_sweep_m = 0.0, sweep
+    log = []
+    s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
-        episode=SimpleNamespace(event=lambda kind, **d: events.append(kind), wait=lambda t: None),
+        episode=SimpleNamespace(
+            event=lambda kind, **d: log.append(("event", kind)),
+            wait=lambda t: log.append(("wait", t)),
+        ),
     )
     start = np.array([*head.xy_m, 1.0])
     assert s._descend(trial, head, 0.73, start, np.random.default_rng(0))
-    floor = goes[-4][0][2]
-    sweep = np.array([c for c, _ in goes[-3:]])
-    np.testing.assert_allclose(sweep[:, 1] - start[1], [-0.03, 0.03, 0.0], atol=1e-12)
-    np.testing.assert_allclose(sweep[:, [0, 2]], np.tile([start[0], floor], (3, 1)))
-    assert "floor_sweep" in events
-    for centre, opening in goes[-3:]:  # off the axis, the hands are farther from the head
-        assert _hands_clear(s, head, centre, opening)
+    k = log.index(("event", "floor_sweep"))
+    floor = log[k - 1][1][2]
+    after = log[k + 1 :]
+    y = np.array([e[1][1] - start[1] for e in after if e[0] == "go"])
+    paused = [after[i - 1][1][1] - start[1] for i, e in enumerate(after) if e[0] == "wait"]
+    np.testing.assert_allclose(paused, [-sweep, sweep, 0.0], atol=1e-12)
+    assert np.all(np.abs(np.diff(np.r_[0.0, y])) <= s.sweep_step_m + 1e-12)
+    assert y.min() == pytest.approx(-sweep) and y.max() == pytest.approx(sweep)
+    assert len(y) == 2 * int(np.ceil(sweep / s.sweep_step_m - 1e-9)) + int(
+        np.ceil(2 * sweep / s.sweep_step_m - 1e-9)
+    )
+    for e in after:
+        if e[0] == "go":
+            assert e[1][0] == pytest.approx(start[0]) and e[1][2] == pytest.approx(floor)
+            assert _hands_clear(s, head, e[1], e[2])  # off the axis, the hands are farther away
 
 
 @pytest.mark.parametrize("size", ["sh", "bh"])

@@ -140,6 +140,8 @@ class StrategyDressing(Strategy):
     """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
     back, so that each of the collar's free arcs in turn is pulled off the head and can drop
     past its widest part [m]; 0: no sweep."""
+    sweep_step_m = 0.02
+    """The sweep moves in steps of at most this [m]."""
     floor_pull_m = 0.0
     """After the floor (and its sweep), the team opens to ``stretch`` times the neck width, where
     the hands pass beside the head lower down, and goes down to this far below the head's cut
@@ -333,12 +335,18 @@ class StrategyDressing(Strategy):
             self._go(trial, centre + wiggle, opening, yaw)
         if self.floor_sweep_m > 0.0:  # off the axis the hands are farther from the head
             trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m)
+            at = 0.0
             for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
-                if self._too_strong(trial):
-                    trial.episode.event("dressing_restart", reason="force")
-                    return False
-                self._go(trial, centre + np.array([0.0, dy, 0.0]), opening, 0.0)
+                # in steps of at most sweep_step_m: one joint-space move across the head can
+                # bow a hand into it (measured: 8 cm each way, one move from -y to +y)
+                n = max(1, int(np.ceil(abs(dy - at) / self.sweep_step_m - 1e-9)))
+                for y in np.linspace(at, dy, n + 1)[1:]:
+                    if self._too_strong(trial):
+                        trial.episode.event("dressing_restart", reason="force")
+                        return False
+                    self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
                 trial.episode.wait(self.step_s)
+                at = dy
         if self.floor_pull_m > 0.0:
             return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m)
         return True
