@@ -20,6 +20,25 @@ from pathlib import Path
 import numpy as np
 
 
+def _drop_table(drop_m: float) -> None:
+    """Make the runner's dressing scenes with the table ``drop_m`` lower under the same head."""
+    import dataclasses
+
+    from clothlab.protocols import runner
+
+    scene_of = runner.trial_scene
+
+    def lowered(cfg, team):
+        scene = scene_of(cfg, team)
+        table = dataclasses.replace(scene.table, height_m=scene.table.height_m - drop_m)
+        crown = scene.head.crown_height_m + drop_m
+        return dataclasses.replace(
+            scene, table=table, head=dataclasses.replace(scene.head, crown_height_m=crown)
+        )
+
+    runner.trial_scene = lowered
+
+
 def main() -> None:
     """Parse, run the trial, print."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -30,6 +49,9 @@ def main() -> None:
     ap.add_argument("--lift", type=float, default=None, help="release lift [m] (default 0.10)")
     ap.add_argument("--snapshot-every", type=float, default=0.0, metavar="S",
                     help="store the cloth's vertices every S s of simulated time")  # fmt: skip
+    ap.add_argument("--table-drop", type=float, default=0.0, metavar="M",
+                    help="the table top M lower, the head's podium M taller (the head and the "
+                    "robots' bases where they were: on pedestals M tall)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -53,6 +75,8 @@ def main() -> None:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
+    if a.table_drop:
+        _drop_table(a.table_drop)
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
     rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]
