@@ -1,0 +1,52 @@
+"""How tall a heap the T-shirt makes when let go (docs/dressing.md, the room under the head).
+
+The ``hm-s`` shirt as the pg2 start holds it (hanging from its neck points), moved 0.35 m along x
+away from the head and down until its lowest point is 5 mm above the dressing table, then let go
+(no hand holds it) and left to fall for ``--seconds``. Prints the height of its highest point
+above the table every 0.5 s; a real jersey T-shirt lies in a much flatter heap than it hangs.
+
+Usage: ``python benchmarks/tshirt_heap.py [--preset coarse|default] [--seconds 3]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+
+def main() -> None:
+    """Parse, drop, print."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--preset", default="coarse", help="cloth resolution (default coarse)")
+    ap.add_argument("--seconds", type=float, default=3.0, help="simulated time [s] (default 3)")
+    a = ap.parse_args()
+    from clothlab.platform.world import ClothWorld
+    from clothlab.protocols.runner import RunCfg, trial_scene
+    from clothlab.protocols.setup import trial_start
+    from clothlab.protocols.strategies import get_strategy
+
+    cfg = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                 trials=1, preset=a.preset, head="sh")  # fmt: skip
+    strategy = get_strategy(cfg.strategy)()
+    scene = trial_scene(cfg, strategy.team)
+    mesh, pos, _ = trial_start(scene, "pg2", cfg.trial_seed(1), strategy.trial_setup("pg2"))
+    table_z = scene.table.height_m
+    world = ClothWorld(scene, mesh, pos + np.array([0.35, 0.0, table_z + 0.005 - pos[:, 2].min()]))
+    dt = world.clock.frame_dt_s
+    every = round(0.5 / dt)
+    t0 = time.perf_counter()
+    for k in range(round(a.seconds / dt) + 1):
+        if k % every == 0:
+            p = world.positions()
+            speed = np.linalg.norm(world.velocities(), axis=1).max()
+            top, mid = p[:, 2].max() - table_z, np.median(p[:, 2]) - table_z
+            print(f"{k * dt:4.1f} s: highest point {top:.3f} m above the table, median "
+                  f"{mid:.3f} m, fastest vertex {speed:.3f} m/s "
+                  f"({time.perf_counter() - t0:.0f} s wall)", flush=True)  # fmt: skip
+        world.step_frame()
+
+
+if __name__ == "__main__":
+    main()
