@@ -5,13 +5,19 @@ away from the head and down until its lowest point is 5 mm above the dressing ta
 (no hand holds it) and left to fall for ``--seconds``. Prints the height of its highest point
 above the table every 0.5 s; a real jersey T-shirt lies in a much flatter heap than it hangs.
 
-Usage: ``python benchmarks/tshirt_heap.py [--preset coarse|default] [--seconds 3]``.
+With ``--from RECORDING`` it instead continues a dressing trial's final state (its recording's
+scene: shirt, head, preset) in a world of its own, no hand near, and prints how much of the
+shirt stays above the head's cut plane.
+
+Usage: ``python benchmarks/tshirt_heap.py [--preset coarse|default] [--seconds 3]
+[--from RUN/trials/trial_03/recording.h5]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -21,19 +27,35 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--preset", default="coarse", help="cloth resolution (default coarse)")
     ap.add_argument("--seconds", type=float, default=3.0, help="simulated time [s] (default 3)")
+    ap.add_argument("--from", dest="rec", type=Path, help="continue this trial's final state")
     a = ap.parse_args()
     from clothlab.platform.world import ClothWorld
     from clothlab.protocols.runner import RunCfg, trial_scene
     from clothlab.protocols.setup import trial_start
     from clothlab.protocols.strategies import get_strategy
 
-    cfg = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
-                 trials=1, preset=a.preset, head="sh")  # fmt: skip
+    if a.rec is None:
+        cfg = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                     trials=1, preset=a.preset, head="sh")  # fmt: skip
+    else:
+        from clothlab.platform.recording import read_recording
+
+        rec = read_recording(a.rec)
+        m = rec.meta
+        cfg = RunCfg(task=m["task"], start=m["start"], object_name=m["object"],
+                     strategy=m["strategy"], trials=1, preset=m["preset"],
+                     head=m["head_size"])  # fmt: skip
     strategy = get_strategy(cfg.strategy)()
     scene = trial_scene(cfg, strategy.team)
     mesh, pos, _ = trial_start(scene, "pg2", cfg.trial_seed(1), strategy.trial_setup("pg2"))
     table_z = scene.table.height_m
-    world = ClothWorld(scene, mesh, pos + np.array([0.35, 0.0, table_z + 0.005 - pos[:, 2].min()]))
+    if a.rec is None:
+        pos = pos + np.array([0.35, 0.0, table_z + 0.005 - pos[:, 2].min()])
+        cut = None
+    else:
+        pos = np.asarray(rec.final["positions"], dtype=float)
+        cut = scene.head.planes(table_z)["cut"]
+    world = ClothWorld(scene, mesh, pos)
     dt = world.clock.frame_dt_s
     every = round(0.5 / dt)
     t0 = time.perf_counter()
@@ -42,8 +64,9 @@ def main() -> None:
             p = world.positions()
             speed = np.linalg.norm(world.velocities(), axis=1).max()
             top, mid = p[:, 2].max() - table_z, np.median(p[:, 2]) - table_z
+            above = "" if cut is None else f", {(p[:, 2] > cut).sum()} vertices above the cut"
             print(f"{k * dt:4.1f} s: highest point {top:.3f} m above the table, median "
-                  f"{mid:.3f} m, fastest vertex {speed:.3f} m/s "
+                  f"{mid:.3f} m{above}, fastest vertex {speed:.3f} m/s "
                   f"({time.perf_counter() - t0:.0f} s wall)", flush=True)  # fmt: skip
         world.step_frame()
 
