@@ -169,8 +169,8 @@ def _hands_clear(s, head, centre, opening) -> bool:
 
 @pytest.mark.parametrize("sweep", [0.03, 0.08])
 def test_the_floor_sweep_steps_to_each_side_and_back_at_the_floor_clear_of_the_head(sweep):
-    """To -y, to +y, back: in steps of at most 2 cm (one joint-space move across the head bowed
-    a hand into it at 8 cm), pausing at each end and back on the axis."""
+    """To -y, to +y, back: in steps of at most 2 cm (one joint-space move across the head brought
+    the left robot into it at 8 cm), pausing at each end and back on the axis."""
     from types import SimpleNamespace
 
     from clothlab.cloth.tshirt import get_tshirt

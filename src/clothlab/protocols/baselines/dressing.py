@@ -338,7 +338,7 @@ class StrategyDressing(Strategy):
             at = 0.0
             for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
                 # in steps of at most sweep_step_m: one joint-space move across the head can
-                # bow a hand into it (measured: 8 cm each way, one move from -y to +y)
+                # bring an arm into it (measured: 8 cm each way, one move from -y to +y)
                 n = max(1, int(np.ceil(abs(dy - at) / self.sweep_step_m - 1e-9)))
                 for y in np.linspace(at, dy, n + 1)[1:]:
                     if self._too_strong(trial):
