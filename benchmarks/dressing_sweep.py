@@ -52,6 +52,8 @@ def main() -> None:
     ap.add_argument("--table-drop", type=float, default=0.0, metavar="M",
                     help="the table top M lower, the head's podium M taller (the head and the "
                     "robots' bases where they were: on pedestals M tall)")  # fmt: skip
+    ap.add_argument("--balance", type=float, default=None,
+                    help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -75,6 +77,8 @@ def main() -> None:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
+    if a.balance is not None:
+        StrategyDressing.free_balance = a.balance
     if a.table_drop:
         _drop_table(a.table_drop)
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]

@@ -318,3 +318,14 @@ def test_the_release_opens_both_hands_then_moves_them_up_and_out_by_the_set_amou
     poses = calls[2][1]
     for m, sign in (("left", -1.0), ("right", 1.0)):
         np.testing.assert_allclose(poses[m].position_m - tools[m], [sign * out, 0.0, lift])
+
+
+def test_the_opening_is_ready_when_both_halves_are_free_enough_and_balanced_if_asked():
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    assert s.opening_ready(0.27, 0.86)  # the default takes a lopsided opening
+    assert not s.opening_ready(0.20, 0.90)
+    s.free_balance = 0.3
+    assert not s.opening_ready(0.27, 0.86)
+    assert s.opening_ready(0.45, 0.60) and not s.opening_ready(0.20, 0.30)

@@ -108,7 +108,10 @@ class StrategyDressing(Strategy):
     force_limit_n = 15.0
     """An estimated end-effector force above this restarts the attempt [N]."""
     free_fraction = 0.25
-    """Go down when both halves of the head's circle show this fraction free [-]."""
+    """Go down when both halves of the head's circle show this fraction free [-] ..."""
+    free_balance = 1.0
+    """... and their free fractions differ by at most this (1: any difference; a lopsided
+    opening sits off the head) [-]."""
     step_down_m = 0.01
     """Each dressing step lowers the team by this much [m] ..."""
     centre_gain_m = 0.03
@@ -292,7 +295,7 @@ class StrategyDressing(Strategy):
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
                 y_m=float(centre[1]), z_m=float(centre[2]),
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
-            if min(left, right) >= self.free_fraction:
+            if self.opening_ready(left, right):
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
             wiggle = rng.normal(0.0, self.wiggle_m, 2)
@@ -309,6 +312,10 @@ class StrategyDressing(Strategy):
             trial.episode.event("dressing_restart", reason="time")
             return False
         return self._descend(trial, head, table_z, centre, rng)  # 4. down past the head
+
+    def opening_ready(self, left: float, right: float) -> bool:
+        """Both halves' free fractions reach ``free_fraction`` and differ by ``free_balance``."""
+        return min(left, right) >= self.free_fraction and abs(left - right) <= self.free_balance
 
     def _descend(self, trial: TrialRun, head, table_z: float, centre, rng) -> bool:
         """Down past the head from where the centring left the team, wiggling; True if done.
