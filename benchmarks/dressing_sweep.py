@@ -54,6 +54,8 @@ def main() -> None:
                     "robots' bases where they were: on pedestals M tall)")  # fmt: skip
     ap.add_argument("--balance", type=float, default=None,
                     help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
+    ap.add_argument("--centre-range", type=float, default=None,
+                    help="StrategyDressing.centre_range_m (default 0.03)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -77,6 +79,8 @@ def main() -> None:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
+    if a.centre_range is not None:
+        StrategyDressing.centre_range_m = a.centre_range
     if a.balance is not None:
         StrategyDressing.free_balance = a.balance
     if a.table_drop:

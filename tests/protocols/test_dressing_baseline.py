@@ -329,3 +329,35 @@ def test_the_opening_is_ready_when_both_halves_are_free_enough_and_balanced_if_a
     s.free_balance = 0.3
     assert not s.opening_ready(0.27, 0.86)
     assert s.opening_ready(0.45, 0.60) and not s.opening_ready(0.20, 0.30)
+
+
+@pytest.mark.parametrize("reach", [0.03, 0.06])
+def test_the_centring_stays_within_its_range_of_the_heads_axis(reach):
+    """A head whose -y half never frees: the team keeps moving to -y, up to the range, no more."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.wiggle_m, s.centre_range_m, s.dressing_steps = 0.0, reach, 12
+    goes = []
+    s._go = lambda trial, centre, opening, yaw: goes.append(np.array(centre, float))
+    s._retreat = lambda trial, hover: None
+    s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
+    s._too_strong = lambda trial, obs=None: False
+    s._free_halves = lambda obs, head, yaw: (0.0, 0.6)
+    s._rim_cloth = lambda obs, head, yaw: [1.0, 0.5]
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        observe=lambda: None,
+        episode=SimpleNamespace(event=lambda kind, **d: None, wait=lambda t: None),
+    )
+    hover = s._hover_height(head, shirt, 0.73)
+    assert not s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))  # out of time
+    dy = np.array([c[1] for c in goes]) - head.xy_m[1]
+    assert dy.min() == pytest.approx(-reach) and dy.max() <= 1e-12

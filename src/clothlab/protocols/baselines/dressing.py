@@ -115,7 +115,10 @@ class StrategyDressing(Strategy):
     step_down_m = 0.01
     """Each dressing step lowers the team by this much [m] ..."""
     centre_gain_m = 0.03
-    """... and moves it by this much times the halves' free-area difference (a fraction) [m]."""
+    """... and moves it by this much times the halves' free-area difference (a fraction) [m],
+    ..."""
+    centre_range_m = 0.03
+    """... staying within this of the head's axis in y [m]."""
     wiggle_m = 0.004
     """Standard deviation of the random wiggle in x and z [m] ..."""
     wiggle_yaw_rad = 0.06
@@ -300,7 +303,8 @@ class StrategyDressing(Strategy):
                 break
             wiggle = rng.normal(0.0, self.wiggle_m, 2)
             move = centring_move(left, right, self.centre_gain_m)
-            centre[1] = np.clip(centre[1] + move + wiggle[0], hy - 0.03, hy + 0.03)
+            reach = self.centre_range_m
+            centre[1] = np.clip(centre[1] + move + wiggle[0], hy - reach, hy + reach)
             centre[2] = max(centre[2] - self.step_down_m + wiggle[1], floor)
             yaw = float(np.clip(yaw + rng.normal(0.0, self.wiggle_yaw_rad), -0.2, 0.2))
             opening -= self.stretch_step * shirt.neck_width_m
