@@ -69,6 +69,10 @@ def main() -> None:
         ap.error(f"{a.run} is a {config['task']} run, not a dressing run")
     if not 1 <= a.trial <= config["trials"]:
         ap.error(f"--trial must be between 1 and {config['trials']}")
+    if a.balance is not None and a.balance < 0.0:
+        ap.error(f"--balance must be at least 0, got {a.balance}")
+    if a.centre_range is not None and not a.centre_range > 0.0:
+        ap.error(f"--centre-range must be positive, got {a.centre_range}")
     if a.sweep < 0.0 or a.pull < 0.0:
         ap.error(f"--sweep and --pull must be at least 0, got {a.sweep} and {a.pull}")
     if config.get("tshirt_measures") is not None:

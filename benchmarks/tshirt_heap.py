@@ -29,6 +29,8 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=3.0, help="simulated time [s] (default 3)")
     ap.add_argument("--from", dest="rec", type=Path, help="continue this trial's final state")
     a = ap.parse_args()
+    if not a.seconds > 0.0:
+        ap.error(f"--seconds must be positive, got {a.seconds}")
     from clothlab.platform.world import ClothWorld
     from clothlab.protocols.runner import RunCfg, trial_scene
     from clothlab.protocols.setup import trial_start
@@ -47,13 +49,19 @@ def main() -> None:
                      head=m["head_size"])  # fmt: skip
     strategy = get_strategy(cfg.strategy)()
     scene = trial_scene(cfg, strategy.team)
-    mesh, pos, _ = trial_start(scene, "pg2", cfg.trial_seed(1), strategy.trial_setup("pg2"))
     table_z = scene.table.height_m
     if a.rec is None:
+        mesh, pos, _ = trial_start(scene, "pg2", cfg.trial_seed(1), strategy.trial_setup("pg2"))
         pos = pos + np.array([0.35, 0.0, table_z + 0.005 - pos[:, 2].min()])
         cut = None
     else:
-        pos = np.asarray(rec.final["positions"], dtype=float)
+        from clothlab.cloth.settle import cloth_mesh
+
+        recorded_z = rec.meta["table"]["height_m"]
+        if abs(recorded_z - table_z) > 1e-9:
+            ap.error(f"{a.rec} was recorded over a table {recorded_z} m high, not the protocol "
+                     f"scene's {table_z} m (--table-drop runs are not supported)")  # fmt: skip
+        mesh, pos = cloth_mesh(scene), np.asarray(rec.final["positions"], dtype=float)
         cut = scene.head.planes(table_z)["cut"]
     world = ClothWorld(scene, mesh, pos)
     dt = world.clock.frame_dt_s

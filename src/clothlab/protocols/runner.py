@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from clothlab.errors import ClothlabError, ConfigError
-from clothlab.validate import require_positive
+from clothlab.validate import require_non_negative, require_positive
 
 RUN_FILE = "run.json"
 RESULT_FILE = "result.json"
@@ -61,15 +61,15 @@ class RunCfg:
     of the run's identity: a run resumes with any number) [-]."""
     video_every_s: float = 0.1
     """Time between video frames [s]."""
-    snapshot_every_s: float = 0.0
-    """Time between the cloth snapshots each trial's recording stores besides those at the
-    phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
-    of the run's identity: it changes no result) [s]."""
     head: str | None = None
     """Task 3: the head size (``sh``, ``bh``); None for the other tasks."""
     tshirt_measures: tuple[float, ...] | None = None
     """Task 3 with ``object_name="custom"``: the T-shirt's measures A, B, C, D [m], and
     optionally its measured neck-ring length L_n [m] (the heads are then made from it)."""
+    snapshot_every_s: float = 0.0
+    """Time between the cloth snapshots each trial's recording stores besides those at the
+    phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
+    of the run's identity: it changes no result) [s]."""
 
     def __post_init__(self) -> None:
         from clothlab.cloth.catalog import resolve_cloth
@@ -98,8 +98,7 @@ class RunCfg:
             )
         require_positive("trials", self.trials)
         require_positive("workers", self.workers)
-        if not self.snapshot_every_s >= 0.0:
-            raise ConfigError(f"snapshot_every_s must be >= 0, got {self.snapshot_every_s}")
+        require_non_negative("snapshot_every_s", self.snapshot_every_s, "s")
         if self.seed < 0:
             raise ConfigError(f"seed must be >= 0, got {self.seed}")
 

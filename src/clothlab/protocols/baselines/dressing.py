@@ -138,10 +138,11 @@ class StrategyDressing(Strategy):
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
     release_lift_m = 0.10
-    """After letting go, the hands go this far up ...  [m]"""
+    """After letting go, the hands go this far up [m] ..."""
     release_out_m = 0.05
-    """... and this far outwards along the formation, in one move [m]. Cloth lying on a hand
-    goes up with it; ``release_lift_m = 0`` moves the hands out level."""
+    """... and this far outwards along the formation, in one move [m]; ``release_lift_m = 0``
+    moves them out level (for a team whose arms touch the cloth: what lies on a hand goes up
+    with it; the dressing team's do not)."""
     floor_sweep_m = 0.0
     """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
     back, so that each of the collar's free arcs in turn is pulled off the head and can drop
