@@ -124,6 +124,23 @@ def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, caps
     assert "lsr build" in capsys.readouterr().err
 
 
+def test_train_with_the_authors_recipe(run, root, tmp_path, capsys):
+    argv = ["lsr", "train", str(root / "data"), "--recipe", "authors", "--epochs", "1",
+            "--quiet", "--out", str(tmp_path / "bad")]  # fmt: skip
+    assert main(argv) == 2  # the 32 px set is too small for the authors' network
+    assert "multiple of 128" in capsys.readouterr().err
+    data = tmp_path / "d128"
+    assert main(["lsr", "dataset", "stacking", "--pairs", "4", "--image-size", "128",
+                 "--out", str(data)]) == 0  # fmt: skip
+    argv = ["lsr", "train", str(data), "--recipe", "authors", "--epochs", "1", "--batch-size",
+            "4", "--quiet", "--out", str(tmp_path / "r")]  # fmt: skip
+    assert main(argv) == 0
+    assert "authors recipe, authors preset" in capsys.readouterr().out
+    cfg = json.loads((tmp_path / "r" / "model.json").read_text())["cfg"]
+    assert cfg["model"]["arch"] == "tiny" and cfg["action_latent"] == "sample"
+    assert cfg["recon_weight"] == 0.5 and cfg["lr_steps"] == [[20, 1e-4], [300, 1e-5]]
+
+
 @pytest.mark.parametrize(
     "cmd", ["dataset stacking", "dataset folding", "train", "build", "plan", "eval", "fold"]
 )

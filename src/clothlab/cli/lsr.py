@@ -198,10 +198,19 @@ def _register_train(group: argparse._SubParsersAction) -> None:
         "--epochs", type=int, default=500, metavar="N", help="epochs (default 500, Paper B)"
     )
     t.add_argument(
+        "--recipe",
+        default="clothlab",
+        choices=("clothlab", "authors"),
+        help="clothlab (default) or authors: what the authors' published code for Paper B does "
+        "where the paper is silent (their tiny ResNet, the action term on posterior samples, "
+        "half the squared error, learning rate 1e-3 → 1e-4 at epoch 20 → 1e-5 at 300; 256 px "
+        "data; see docs/lsr.md)",
+    )
+    t.add_argument(
         "--preset",
-        default="cpu",
-        choices=("cpu", "paper"),
-        help="network size: cpu (≈1.4 M parameters, default) or paper (≈54 M)",
+        choices=("cpu", "paper", "authors"),
+        help="network: cpu (≈1.4 M parameters), paper (≈54 M) or authors (their tiny ResNet, "
+        "≈1.9 M at 256 px); default: the recipe's (cpu, or authors for --recipe authors)",
     )
     t.add_argument(
         "--width",
@@ -455,6 +464,7 @@ def _run_train(args: argparse.Namespace) -> int:
             latent=args.latent,
             epochs=args.epochs,
             preset=args.preset,
+            recipe=args.recipe,
             width=args.width,
             batch_size=args.batch_size,
             device=args.device,

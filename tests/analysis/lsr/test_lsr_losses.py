@@ -3,10 +3,13 @@ import pytest
 import torch
 
 from clothlab.analysis.lsr.losses import (
+    RECIPE_PRESETS,
+    TRAIN_RECIPES,
     LSRTrainCfg,
     action_loss,
     beta_at,
     kl_loss,
+    lr_at,
     mapping_loss,
     recon_loss,
     update_dm,
@@ -116,3 +119,68 @@ def test_cfg_validation():
         LSRTrainCfg(p=3.0)
     with pytest.raises(ConfigError, match="beta_ramp_fraction"):
         LSRTrainCfg(beta_ramp_fraction=1.5)
+
+
+def _pair_outputs(logvar: float):
+    x1, x2 = torch.zeros(4, 3, 2, 2), torch.ones(4, 3, 2, 2)
+    mu1, mu2 = torch.zeros(4, 3), torch.full((4, 3), 0.5)  # L1 distance 1.5 between means
+    lv = torch.full((4, 3), logvar)
+    return (torch.full_like(x1, 0.5), mu1, lv, mu1), (torch.full_like(x2, 0.5), mu2, lv, mu2)
+
+
+def test_the_action_term_on_samples_sees_the_posterior_spread():
+    out1, out2 = _pair_outputs(logvar=np.log(4.0))  # σ = 2 in each of 3 dims
+    a = torch.zeros(4)
+    x1, x2 = torch.zeros(4, 3, 2, 2), torch.ones(4, 3, 2, 2)
+    means = mapping_loss(out1, out2, x1, x2, a, beta=0.0, dm=0.0, cfg=LSRTrainCfg())
+    assert torch.allclose(means["dist"], torch.full((4,), 1.5))
+    assert float(means["action"]) == pytest.approx(1.5)
+    torch.manual_seed(0)
+    cfg = LSRTrainCfg(action_latent="sample")
+    d = torch.cat([mapping_loss(out1, out2, x1, x2, a, beta=0.0, dm=0.0, cfg=cfg)["dist"]
+                   for _ in range(500)])  # fmt: skip
+    # z1 − z2 per dim ~ N(0.5, 8): E|·| ≈ 2.29, three dims → ≈ 6.9, far above the means' 1.5
+    assert float(d.mean()) == pytest.approx(6.9, rel=0.05)
+    # with no spread the samples are the means
+    out1, out2 = _pair_outputs(logvar=-40.0)
+    t = mapping_loss(out1, out2, x1, x2, a, beta=0.0, dm=0.0, cfg=cfg)
+    assert torch.allclose(t["dist"], torch.full((4,), 1.5))
+
+
+def test_recon_weight_scales_only_the_squared_error_in_the_loss():
+    out1, out2 = _pair_outputs(logvar=0.0)
+    x1, x2, a = torch.zeros(4, 3, 2, 2), torch.ones(4, 3, 2, 2), torch.ones(4)
+    full = mapping_loss(out1, out2, x1, x2, a, beta=1.0, dm=2.0, cfg=LSRTrainCfg())
+    half = mapping_loss(out1, out2, x1, x2, a, beta=1.0, dm=2.0,
+                        cfg=LSRTrainCfg(recon_weight=0.5))  # fmt: skip
+    assert float(full["recon"]) == float(half["recon"]) == pytest.approx(3.0)
+    assert float(full["loss"] - half["loss"]) == pytest.approx(0.5 * 3.0)
+
+
+def test_lr_steps_switch_the_rate_at_their_epochs():
+    cfg = LSRTrainCfg(lr_steps=((20, 1e-4), (300, 1e-5)))
+    assert [lr_at(e, cfg) for e in (0, 19, 20, 299, 300, 499)] == [
+        1e-3, 1e-3, 1e-4, 1e-4, 1e-5, 1e-5
+    ]  # fmt: skip
+    assert lr_at(400, LSRTrainCfg()) == 1e-3
+    assert LSRTrainCfg(lr_steps=[[20, 1e-4]]).lr_steps == ((20, 1e-4),)  # from JSON lists
+    for bad in (((300, 1e-5), (20, 1e-4)), ((-1, 1e-4),), ((5, 0.0),)):
+        with pytest.raises(ConfigError, match="lr_steps"):
+            LSRTrainCfg(lr_steps=bad)
+    with pytest.raises(ConfigError, match="action_latent"):
+        LSRTrainCfg(action_latent="median")
+    with pytest.raises(ConfigError, match="recon_weight"):
+        LSRTrainCfg(recon_weight=0.0)
+
+
+@pytest.mark.parametrize("name", sorted(TRAIN_RECIPES))
+def test_every_recipe_makes_a_valid_config_with_a_known_preset(name):
+    from clothlab.analysis.lsr.models import PRESETS
+
+    cfg = LSRTrainCfg(**TRAIN_RECIPES[name])
+    assert RECIPE_PRESETS[name] in PRESETS
+    if name == "authors":
+        assert (cfg.recon_weight, cfg.action_latent) == (0.5, "sample")
+        assert lr_at(20, cfg) == 1e-4 and lr_at(300, cfg) == 1e-5
+    else:
+        assert cfg == LSRTrainCfg()

@@ -52,3 +52,49 @@ def test_bad_configs_are_refused():
         VAECfg(kind="gan")
     with pytest.raises(ConfigError, match="preset"):
         VAECfg.preset("huge")
+
+
+@pytest.mark.parametrize("kind", ["vae", "ae", "siamese"])
+def test_the_authors_tiny_network_keeps_the_shapes_at_128_and_256_px(kind):
+    torch.manual_seed(0)
+    for side, flat in ((128, 128), (256, 512)):
+        model = build_mapping_model(VAECfg.preset("authors", image_size=side, kind=kind))
+        x = torch.rand(2, 3, side, side)
+        x_hat, mu, logvar, _ = model(x)
+        assert tuple(mu.shape) == (2, 12) and (logvar is None) == (kind != "vae")
+        assert model.encoder[-1].in_features == flat  # 128 channels × (side / 128)²
+        if kind != "siamese":
+            assert tuple(x_hat.shape) == (2, 3, side, side)
+            assert float(x_hat.detach().min()) >= 0 and float(x_hat.detach().max()) <= 1
+
+
+def test_the_tiny_network_has_dropout_and_its_first_layers_start_narrow():
+    torch.manual_seed(0)
+    model = build_mapping_model(VAECfg.preset("authors", image_size=128))
+    assert any(isinstance(m, torch.nn.Dropout) and m.p == 0.3 for m in model.modules())
+    x = torch.rand(2, 3, 128, 128)
+    model.train()
+    assert not torch.equal(model.encode(x)[0], model.encode(x)[0])  # dropout draws differ
+    model.eval()
+    assert torch.equal(model.encode(x)[0], model.encode(x)[0])
+    for layer in (model.encoder[0], model.encoder[-1], model.fc):
+        assert float(layer.weight.detach().std()) == pytest.approx(0.02, rel=0.15)
+        assert float(layer.bias.detach().abs().max()) == 0.0
+    n = parameter_count(build_mapping_model(PRESETS["authors"]))
+    assert 1.7e6 < n < 2.0e6  # the docstring's ≈ 1.9 M at 256 px
+
+
+def test_the_tiny_network_refuses_sides_it_cannot_halve_seven_times():
+    with pytest.raises(ConfigError, match="multiple of 128"):
+        VAECfg(arch="tiny", image_size=64)
+    with pytest.raises(ConfigError, match="architecture"):
+        VAECfg(arch="vgg")
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_builds_encodes_and_decodes(name):
+    model = build_mapping_model(VAECfg.preset(name, image_size=128)).eval()
+    with torch.no_grad():
+        mu, _ = model.encode(torch.rand(1, 3, 128, 128))
+        assert tuple(model.decode(mu).shape) == (1, 3, 128, 128)
+    assert tuple(mu.shape) == (1, 12)

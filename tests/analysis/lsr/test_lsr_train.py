@@ -1,4 +1,5 @@
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -132,3 +133,26 @@ def test_a_checkpoint_from_before_the_precision_field_resumes(data_dir, tmp_path
     torch.save(ck, path)
     run = train_mapping(data_dir, cfg, tmp_path / "old", progress=False)
     assert run.info["epochs_done"] == 2 and len(run.info["history"]) == 2
+
+
+def test_the_authors_recipe_trains_records_its_rates_and_resumes(tmp_path):
+    from clothlab.analysis.lsr.losses import TRAIN_RECIPES
+
+    data = write_stacking_dataset(
+        tmp_path / "d", StackPairsCfg(n_pairs=8, seed=3, render=StackRenderCfg(image_size=128))
+    )
+    recipe = {**TRAIN_RECIPES["authors"], "lr_steps": ((1, 1e-4), (2, 1e-5))}
+    cfg = LSRTrainCfg(
+        model=VAECfg.preset("authors", image_size=128), epochs=3, batch_size=4, dm_every=1,
+        checkpoint_every=1, **recipe,
+    )  # fmt: skip
+    run = train_mapping(data, cfg, tmp_path / "run", progress=False)
+    hist = run.info["history"]
+    assert [h["lr"] for h in hist] == [1e-3, 1e-4, 1e-5]
+    assert run.info["cfg"]["action_latent"] == "sample"
+    assert run.info["cfg"]["model"]["arch"] == "tiny"
+    assert all(np.isfinite(h["loss"]) and h["min_action"] > 0 for h in hist)
+    again = train_mapping(data, cfg, tmp_path / "run", progress=False)  # finished: resumes, no-op
+    assert again.info["epochs_done"] == 3
+    with pytest.raises(ConfigError, match="another config"):
+        train_mapping(data, replace(cfg, action_latent="mean"), tmp_path / "run", progress=False)

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from clothlab.analysis.lsr.jobs_run import write_png
-from clothlab.errors import ConfigError
+from clothlab.errors import ConfigError, UnknownNameError
 
 __all__ = [
     "TASK_DEFAULTS",
@@ -163,7 +163,8 @@ def train_job(
     kind: str = "vae",
     latent: int = 12,
     epochs: int = 500,
-    preset: str = "cpu",
+    preset: str | None = None,
+    recipe: str = "clothlab",
     width: int | None = None,
     batch_size: int = 64,
     device: str = "cpu",
@@ -181,13 +182,24 @@ def train_job(
     The image size comes from the dataset's manifest. Other arguments map onto
     :class:`~clothlab.analysis.lsr.losses.LSRTrainCfg` and the model preset
     (:meth:`~clothlab.analysis.lsr.models.VAECfg.preset`); ``width`` overrides the preset's.
-    ``beta_max`` and ``gamma`` default to Paper B's scaled to the image size
+    ``recipe`` names a set of training choices (:data:`~clothlab.analysis.lsr.losses.
+    TRAIN_RECIPES`); ``preset`` defaults to the recipe's. ``beta_max`` and ``gamma`` default to
+    Paper B's scaled to the image size
     (:func:`~clothlab.analysis.lsr.losses.pixel_scaled_weights`).
     """
     from clothlab.analysis.lsr.data import load_pair_dataset
-    from clothlab.analysis.lsr.losses import LSRTrainCfg, pixel_scaled_weights
+    from clothlab.analysis.lsr.losses import (
+        RECIPE_PRESETS,
+        TRAIN_RECIPES,
+        LSRTrainCfg,
+        pixel_scaled_weights,
+    )
     from clothlab.analysis.lsr.models import VAECfg
     from clothlab.analysis.lsr.train import train_mapping
+
+    if recipe not in TRAIN_RECIPES:
+        raise UnknownNameError("training recipe", recipe, TRAIN_RECIPES)
+    preset = RECIPE_PRESETS[recipe] if preset is None else preset
 
     data = Path(data_dir).resolve()
     manifest = load_pair_dataset(data, verify=False).manifest
@@ -214,12 +226,14 @@ def train_job(
         beta_max=beta_max,
         gamma=gamma,
         precision=precision,
+        **TRAIN_RECIPES[recipe],
     )
     run = train_mapping(data, cfg, out, resume=resume, progress=progress)
     info = run.info
     last = info["history"][-1] if info["history"] else {}
     text = (
-        f"trained {kind} ({preset} preset, {info['parameters']:,} parameters, latent {latent}) on "
+        f"trained {kind} ({recipe} recipe, {preset} preset, {info['parameters']:,} parameters, "
+        f"latent {latent}) on "
         f"{info['data']['n_pairs']} tuples of {info['data']['task']}: {info['epochs_done']} "
         f"epochs in {info['seconds']:.1f} s, final loss {last.get('loss', float('nan')):.4g}, "
         f"d_m {info['dm']:.2f}; wrote {Path(out) / 'model.json'} and model.pt"

@@ -7,15 +7,24 @@ Per tuple ``(I1, I2, a)`` (SPEC §9, Paper B eq. B.4–B.6)::
     L_action = max(0, d_m − ‖z1 − z2‖_p)   for action pairs (a = 1)
              = ‖z1 − z2‖_p                  for no-action pairs (a = 0)
 
-with ``z`` the posterior means (the encodings the roadmap is built on) and ``p = 1``. Every term
-is averaged over the batch. For an AE the KL term is absent; for the Siamese (encoder-only)
-model only the action term remains.
+with ``z`` the posterior means (the encodings the roadmap is built on; ``action_latent="sample"``
+takes a fresh reparameterised posterior sample per image instead, as the authors' code does) and
+``p = 1``. ``recon_weight`` scales the squared error (the authors' code: 0.5, a unit-variance
+Gaussian likelihood without its constant). Every term is averaged over the batch. For an AE the
+KL term is absent; for the Siamese (encoder-only) model only the action term remains.
 
 Schedules: ``β`` rises linearly from 0 to ``beta_max`` over the first ``beta_ramp_fraction`` of
 the epochs (Paper B: 0 → 2 over 400 of 500 epochs) and then stays; ``d_m`` starts at
 ``dm_start`` (0) and, at the end of every ``dm_every``-th epoch (5th, 10th, …), grows by
 ``dm_step`` (0.1) while the largest no-action distance of that epoch exceeds the smallest action
-distance (:func:`update_dm`). Paper B's d_m ended at 2.3 ± 0.1 (hard stacking) and 2.6 (normal).
+distance (:func:`update_dm`), both distances as the action term measured them. Paper B's d_m
+ended at 2.3 ± 0.1 (hard stacking) and 2.6 (normal). The learning rate is ``lr`` until the first
+of ``lr_steps`` (epoch, lr) applies (:func:`lr_at`).
+
+:data:`TRAIN_RECIPES` names whole sets of these choices: ``clothlab`` (the defaults) and
+``authors`` (what the authors' published code for Paper B's box stacking does where the paper is
+silent: github.com/visual-action-planning/lsr-v2-code, ``MM_algorithm`` and its
+``box_stacking_*_task_MM`` configs).
 """
 
 from __future__ import annotations
@@ -31,10 +40,12 @@ from clothlab.errors import ConfigError
 
 __all__ = [
     "PAPER_IMAGE_SIZE",
+    "TRAIN_RECIPES",
     "LSRTrainCfg",
     "action_loss",
     "beta_at",
     "kl_loss",
+    "lr_at",
     "mapping_loss",
     "pair_distances",
     "pixel_scaled_weights",
@@ -82,6 +93,15 @@ class LSRTrainCfg:
     precision: str = "fp32"
     """``fp32``, or ``bf16``: the network's forward pass under bfloat16 autocast (and, on CUDA,
     in channels-last memory order); weights, optimiser and losses stay float32."""
+    recon_weight: float = 1.0
+    """Weight of the summed squared error in ``L_vae`` (the authors' code: 0.5)."""
+    action_latent: str = "mean"
+    """Latent codes the action term and the d_m rule compare: ``mean`` (posterior means) or
+    ``sample`` (a fresh reparameterised sample per image, as in the authors' code; means for an
+    AE or Siamese model)."""
+    lr_steps: tuple[tuple[int, float], ...] = ()
+    """``(epoch, lr)`` pairs: from that 0-based epoch on, that learning rate (the authors' code:
+    ``((20, 1e-4), (300, 1e-5))``); epochs ascending."""
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.dm_every < 1:
@@ -96,6 +116,37 @@ class LSRTrainCfg:
             raise ConfigError(f"precision must be 'fp32' or 'bf16', got {self.precision!r}")
         if min(self.lr, self.gamma + 1, self.beta_max + 1, self.checkpoint_every) <= 0:
             raise ConfigError("lr and checkpoint_every must be > 0; gamma, beta_max >= 0")
+        if self.recon_weight <= 0:
+            raise ConfigError(f"recon_weight must be > 0, got {self.recon_weight}")
+        if self.action_latent not in ACTION_LATENTS:
+            raise ConfigError(
+                f"action_latent must be one of {ACTION_LATENTS}, got {self.action_latent!r}"
+            )
+        steps = [(int(e), float(r)) for e, r in self.lr_steps]
+        if any(e < 0 or r <= 0 for e, r in steps) or steps != sorted(steps):
+            raise ConfigError(
+                f"lr_steps must be (epoch >= 0, lr > 0) pairs with epochs ascending, got "
+                f"{self.lr_steps!r}"
+            )
+        object.__setattr__(self, "lr_steps", tuple(steps))
+
+
+ACTION_LATENTS = ("mean", "sample")
+"""Choices of :attr:`LSRTrainCfg.action_latent`."""
+
+TRAIN_RECIPES: dict[str, dict[str, Any]] = {
+    "clothlab": {},
+    "authors": {
+        "recon_weight": 0.5,
+        "action_latent": "sample",
+        "lr_steps": ((20, 1e-4), (300, 1e-5)),
+    },
+}
+"""Named sets of :class:`LSRTrainCfg` overrides; ``authors`` goes with the ``authors`` model
+preset (:data:`clothlab.analysis.lsr.models.PRESETS`)."""
+
+RECIPE_PRESETS = {"clothlab": "cpu", "authors": "authors"}
+"""The model preset each recipe trains when none is named."""
 
 
 #: Paper B's image side [px]: its β = 2 and γ = 100 balance a reconstruction term summed over
@@ -120,6 +171,15 @@ def beta_at(epoch: int, cfg: LSRTrainCfg) -> float:
     """KL weight in (0-based) ``epoch``: linear from 0 over the ramp, then ``beta_max``."""
     ramp = round(cfg.beta_ramp_fraction * cfg.epochs)
     return cfg.beta_max if ramp == 0 else cfg.beta_max * min(1.0, epoch / ramp)
+
+
+def lr_at(epoch: int, cfg: LSRTrainCfg) -> float:
+    """Learning rate in (0-based) ``epoch``: the last of ``cfg.lr_steps`` begun, else ``cfg.lr``."""
+    lr = cfg.lr
+    for start, value in cfg.lr_steps:
+        if epoch >= start:
+            lr = value
+    return lr
 
 
 def update_dm(
@@ -150,11 +210,24 @@ def pair_distances(z1: Any, z2: Any, p: float = 1.0) -> Any:
 
 def action_loss(z1: Any, z2: Any, a: Any, dm: float, p: float = 1.0) -> Any:
     """Batch mean of the action term: hinge at ``dm`` for a = 1, the distance for a = 0."""
+    return action_terms(pair_distances(z1, z2, p), a, dm).mean()
+
+
+def action_terms(d: Any, a: Any, dm: float) -> Any:
+    """Per-pair action term of distances ``d`` ``(B,)``: ``max(0, dm − d)`` if a = 1, else ``d``."""
     import torch
 
-    d = pair_distances(z1, z2, p)
     a = a.to(d.dtype)
-    return (a * torch.clamp(dm - d, min=0) + (1 - a) * d).mean()
+    return a * torch.clamp(dm - d, min=0) + (1 - a) * d
+
+
+def action_codes(mu: Any, logvar: Any, how: str) -> Any:
+    """The codes the action term compares: ``mu``, or a fresh sample for ``how="sample"``."""
+    import torch
+
+    if how == "mean" or logvar is None:
+        return mu
+    return mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
 
 
 def recon_loss(x_hat: Any, x: Any) -> Any:
@@ -188,24 +261,31 @@ def mapping_loss(
         a: ``(B,)`` action flags.
         beta: Current KL weight.
         dm: Current minimum action distance.
-        cfg: Supplies ``gamma``, ``p`` and ``use_action_term``.
+        cfg: Supplies ``gamma``, ``p``, ``use_action_term``, ``recon_weight`` and
+            ``action_latent``.
 
     Returns:
-        ``{"loss", "recon", "kl", "action"}`` (tensors; ``loss`` is the one to minimise).
+        ``{"loss", "recon", "kl", "action", "dist"}`` (tensors; ``loss`` is the one to minimise,
+        ``recon`` the unweighted squared error, ``dist`` the ``(B,)`` latent pair distances the
+        action term used, detached).
     """
-    import torch
-
     zero = x1.new_zeros(())
     recon = kl = zero
     if out1[0] is not None:
         recon = 0.5 * (recon_loss(out1[0], x1) + recon_loss(out2[0], x2))
     if out1[2] is not None:
         kl = 0.5 * (kl_loss(out1[1], out1[2]) + kl_loss(out2[1], out2[2]))
-    act = action_loss(out1[1], out2[1], a, dm, cfg.p) if cfg.use_action_term else zero
-    loss = recon + beta * kl + cfg.gamma * act
+    d = pair_distances(
+        action_codes(out1[1], out1[2], cfg.action_latent),
+        action_codes(out2[1], out2[2], cfg.action_latent),
+        cfg.p,
+    )
+    act = action_terms(d, a, dm).mean() if cfg.use_action_term else zero
+    loss = cfg.recon_weight * recon + beta * kl + cfg.gamma * act
     return {
         "loss": loss,
         "recon": recon.detach(),
         "kl": kl.detach(),
-        "action": torch.as_tensor(act).detach(),
+        "action": act.detach(),
+        "dist": d.detach(),
     }

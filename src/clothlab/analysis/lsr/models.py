@@ -11,7 +11,20 @@ Residual block: conv3×3–BN–ReLU–conv3×3–BN plus the (1 × 1-projected 
 Sizes (``VAECfg.preset``): ``cpu`` — width 8, 5 stages, 1 block per stage, ≤ 128 channels,
 ≈ 1.4 M parameters at 256 px (latent 12), the default; ``paper`` — width 32, 6 stages, 2 blocks
 per stage, ≤ 512 channels, ≈ 54 M parameters at 256 px: a stand-in of the size class Paper B
-used (it names a ResNet with two-deep blocks; the exact network lives in the authors' code).
+used (it names a ResNet with two-deep blocks).
+
+``authors`` (``arch="tiny"``): the layout of the network in the authors' published code for
+Paper B's box stacking (``VAE_TinyResNet`` of github.com/visual-action-planning/lsr-v2-code,
+reimplemented here from its description; ≈ 1.9 M parameters at 256 px). Encoder: a 5 × 5
+stride-2 convolution to 32 channels; a residual block of two pre-activation (BN–ReLU–conv) 5 × 5
+stride-2 convolutions with dropout after the first, its skip one stride-4 convolution; a 3 × 3
+stride-2 convolution to 128 channels; the same residual block at 128 channels; 2 × 2 average
+pooling; ReLU–linear–dropout at the flattened size (512 at 256 px); a linear head. Decoder:
+linear to 128 × (S/128)², then transposed 3 × 3 stride-2 convolutions (128 → 64, 64 → 32,
+32 → 3) with an upsampling residual block (two stride-2 transposed convolutions, skip one
+stride-4) after the first two, and a sigmoid. Dropout 0.3. The stem convolution, the heads and
+the decoder's first linear layer start from N(0, 0.02²) weights, as there. The side must be a
+multiple of 128.
 """
 
 from __future__ import annotations
@@ -22,10 +35,19 @@ from typing import Any
 
 from clothlab.errors import ConfigError, UnknownNameError
 
-__all__ = ["MODEL_KINDS", "PRESETS", "VAECfg", "build_mapping_model", "parameter_count"]
+__all__ = ["ARCHS", "MODEL_KINDS", "PRESETS", "VAECfg", "build_mapping_model", "parameter_count"]
 
 MODEL_KINDS = ("vae", "ae", "siamese")
 """``vae``: Paper B; ``ae``: deterministic autoencoder; ``siamese``: encoder only."""
+
+ARCHS = ("resnet", "tiny")
+"""Network layouts: clothlab's sized ResNet, or the authors' tiny ResNet."""
+
+TINY_SIDE_MULTIPLE = 128
+"""The tiny network halves the side 7 times (stride 2, 4, 2, 4 and a 2 × 2 pool)."""
+
+TINY_DROPOUT = 0.3
+"""Dropout probability of the tiny network (the authors' configs: 0.3)."""
 
 
 @dataclass(frozen=True)
@@ -46,13 +68,25 @@ class VAECfg:
     """Residual blocks per stage (Paper B's ResNet: 2)."""
     max_channels: int = 128
     """Cap on the channel count."""
+    arch: str = "resnet"
+    """``resnet`` (the layout above, sized by the fields before) or ``tiny`` (the authors'
+    network, see the module docstring; ``width`` … ``max_channels`` do not apply)."""
 
     def __post_init__(self) -> None:
         if self.kind not in MODEL_KINDS:
             raise UnknownNameError("mapping model kind", self.kind, MODEL_KINDS)
+        if self.arch not in ARCHS:
+            raise UnknownNameError("mapping model architecture", self.arch, ARCHS)
         if min(self.latent_dim, self.width, self.n_stages, self.blocks_per_stage) < 1:
             raise ConfigError("latent_dim, width, n_stages and blocks_per_stage must be >= 1")
-        if self.image_size % (2**self.n_stages) or self.image_size < 2**self.n_stages:
+        if self.arch == "tiny":
+            if self.image_size % TINY_SIDE_MULTIPLE or self.image_size < TINY_SIDE_MULTIPLE:
+                raise ConfigError(
+                    f"the tiny (authors') network needs an image side that is a multiple of "
+                    f"{TINY_SIDE_MULTIPLE} px, got {self.image_size}; render the data at 256 px "
+                    "or use the cpu preset"
+                )
+        elif self.image_size % (2**self.n_stages) or self.image_size < 2**self.n_stages:
             raise ConfigError(
                 f"image_size {self.image_size} px must be a multiple of 2**n_stages = "
                 f"{2**self.n_stages}; lower n_stages or change the image size"
@@ -73,6 +107,7 @@ class VAECfg:
 PRESETS: dict[str, VAECfg] = {
     "cpu": VAECfg(),
     "paper": VAECfg(width=32, n_stages=6, blocks_per_stage=2, max_channels=512),
+    "authors": VAECfg(arch="tiny"),
 }
 """Named model sizes (see the module docstring)."""
 
@@ -113,35 +148,87 @@ def _modules() -> dict[str, type]:
         rest = [ResBlock(c_out, c_out) for _ in range(cfg.blocks_per_stage - 1)]
         return nn.Sequential(first, *rest)
 
+    class TinyDown(nn.Module):
+        """The tiny network's residual block: side / 4 (two stride-2 convolutions)."""
+
+        def __init__(self, c: int, k: int = 5):
+            super().__init__()
+            pad = (k - 1) // 2
+            self.body = nn.Sequential(
+                nn.BatchNorm2d(c), nn.ReLU(), nn.Conv2d(c, c, k, 2, pad), nn.Dropout(TINY_DROPOUT),
+                nn.BatchNorm2d(c), nn.ReLU(), nn.Conv2d(c, c, k, 2, pad),
+            )  # fmt: skip
+            self.skip = nn.Conv2d(c, c, k, 4, 1)
+
+        def forward(self, x):
+            return self.body(x) + self.skip(x)
+
+    class TinyUp(nn.Module):
+        """The tiny network's upsampling residual block: side × 4."""
+
+        def __init__(self, c: int):
+            super().__init__()
+            self.body = nn.Sequential(
+                nn.BatchNorm2d(c), nn.ReLU(), nn.ConvTranspose2d(c, c, 3, 2, 1, 1),
+                nn.Dropout(TINY_DROPOUT),
+                nn.BatchNorm2d(c), nn.ReLU(), nn.ConvTranspose2d(c, c, 3, 2, 1, 1),
+            )  # fmt: skip
+            self.skip = nn.ConvTranspose2d(c, c, 3, 4, 1, 3)
+
+        def forward(self, x):
+            return self.body(x) + self.skip(x)
+
+    def resnet_parts(cfg: VAECfg) -> tuple[list, int, int, int, list]:
+        n = cfg.n_stages
+        side = cfg.image_size // 2**n
+        trunk = [
+            nn.Conv2d(3, cfg.width, 3, 1, 1, bias=False),
+            nn.BatchNorm2d(cfg.width),
+            nn.ReLU(inplace=True),
+            *(stage(cfg, cfg.channels(i), cfg.channels(i + 1), True) for i in range(n)),
+            nn.Flatten(),
+        ]
+        body = [
+            *(stage(cfg, cfg.channels(i + 1), cfg.channels(i), False) for i in reversed(range(n))),
+            nn.Conv2d(cfg.width, 3, 3, 1, 1),
+            nn.Sigmoid(),
+        ]
+        return trunk, cfg.channels(n) * side**2, cfg.channels(n), side, body
+
+    def tiny_parts(cfg: VAECfg) -> tuple[list, int, int, int, list]:
+        side, c = cfg.image_size // TINY_SIDE_MULTIPLE, 128
+        flat = c * side**2
+        trunk = [
+            nn.Conv2d(3, 32, 5, 2, 2), TinyDown(32), nn.Conv2d(32, c, 3, 2, 1), TinyDown(c),
+            nn.AvgPool2d(2), nn.Flatten(), nn.ReLU(), nn.Linear(flat, flat),
+            nn.Dropout(TINY_DROPOUT),
+        ]  # fmt: skip
+        body = [
+            nn.ConvTranspose2d(c, 64, 3, 2, 1, 1), TinyUp(64),
+            nn.ConvTranspose2d(64, 32, 3, 2, 1, 1), TinyUp(32),
+            nn.ConvTranspose2d(32, 3, 3, 2, 1, 1), nn.Sigmoid(),
+        ]  # fmt: skip
+        return trunk, flat, c, side, body
+
     class MappingModel(nn.Module):
         """Encoder (+ decoder unless Siamese); ``encode`` → (mu, logvar or None)."""
 
         def __init__(self, cfg: VAECfg):
             super().__init__()
             self.cfg = cfg
-            n = cfg.n_stages
-            self.side = cfg.image_size // 2**n
-            flat = cfg.channels(n) * self.side**2
+            parts = tiny_parts if cfg.arch == "tiny" else resnet_parts
+            trunk, flat, self.bottleneck, self.side, body = parts(cfg)
             out = 2 * cfg.latent_dim if cfg.kind == "vae" else cfg.latent_dim
-            self.encoder = nn.Sequential(
-                nn.Conv2d(3, cfg.width, 3, 1, 1, bias=False),
-                nn.BatchNorm2d(cfg.width),
-                nn.ReLU(inplace=True),
-                *(stage(cfg, cfg.channels(i), cfg.channels(i + 1), True) for i in range(n)),
-                nn.Flatten(),
-                nn.Linear(flat, out),
-            )
+            self.encoder = nn.Sequential(*trunk, nn.Linear(flat, out))
             self.decoder = None
             if cfg.kind != "siamese":
                 self.fc = nn.Linear(cfg.latent_dim, flat)
-                self.decoder = nn.Sequential(
-                    *(
-                        stage(cfg, cfg.channels(i + 1), cfg.channels(i), False)
-                        for i in reversed(range(n))
-                    ),
-                    nn.Conv2d(cfg.width, 3, 3, 1, 1),
-                    nn.Sigmoid(),
-                )
+                self.decoder = nn.Sequential(*body)
+            if cfg.arch == "tiny":
+                firsts = [self.encoder[0], self.encoder[-1]]
+                for m in firsts + ([self.fc] if self.decoder is not None else []):
+                    nn.init.normal_(m.weight, 0.0, 0.02)
+                    nn.init.zeros_(m.bias)
 
         def encode(self, x):
             h = self.encoder(x)
@@ -153,8 +240,7 @@ def _modules() -> dict[str, type]:
         def decode(self, z):
             if self.decoder is None:
                 raise ConfigError("a Siamese mapping model has no decoder; use kind 'vae'/'ae'")
-            c = self.cfg.channels(self.cfg.n_stages)
-            return self.decoder(self.fc(z).view(-1, c, self.side, self.side))
+            return self.decoder(self.fc(z).view(-1, self.bottleneck, self.side, self.side))
 
         def forward(self, x, sample: bool = True):
             """``(x_hat or None, mu, logvar or None, z)``; z is a posterior sample if asked."""
@@ -165,7 +251,12 @@ def _modules() -> dict[str, type]:
             x_hat = None if self.decoder is None else self.decode(z)
             return x_hat, mu, logvar, z
 
-    return {"MappingModel": MappingModel, "ResBlock": ResBlock}
+    return {
+        "MappingModel": MappingModel,
+        "ResBlock": ResBlock,
+        "TinyDown": TinyDown,
+        "TinyUp": TinyUp,
+    }
 
 
 def build_mapping_model(cfg: VAECfg | None = None) -> Any:

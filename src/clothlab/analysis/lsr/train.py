@@ -10,7 +10,8 @@
 
 Each epoch visits the tuples in a random order (a generator seeded with ``seed`` and the epoch
 number) and both images of a batch go through the network together. The latent distances that
-drive the d_m schedule are the batches' posterior-mean distances as computed during the epoch.
+drive the d_m schedule are the ones the action term used, batch by batch during the epoch
+(posterior means, or samples with ``action_latent="sample"``).
 An interrupted run resumes from ``last.pt`` when called again with the same config and data;
 the checkpoint holds the RNG state, so a resumed run repeats an uninterrupted one on CPU.
 """
@@ -32,8 +33,8 @@ from clothlab.analysis.lsr.data import images_to_tensor, load_pair_dataset
 from clothlab.analysis.lsr.losses import (
     LSRTrainCfg,
     beta_at,
+    lr_at,
     mapping_loss,
-    pair_distances,
     update_dm,
 )
 from clothlab.analysis.lsr.models import VAECfg, build_mapping_model, parameter_count
@@ -114,6 +115,8 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
     idx, flags = data.index_pairs, data.a
     order = np.random.default_rng([cfg.seed, epoch]).permutation(len(idx))
     beta, dists = beta_at(epoch, cfg), []
+    for group in opt.param_groups:
+        group["lr"] = lr_at(epoch, cfg)
     sums = {k: torch.zeros((), dtype=torch.float64, device=device)
             for k in ("loss", "recon", "kl", "action")}  # fmt: skip
     model.train()
@@ -137,13 +140,14 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
         opt.step()
         for k in sums:
             sums[k] += terms[k].detach().double() * n
-        dists.append(pair_distances(halves[0][1], halves[1][1], cfg.p).detach())
+        dists.append(terms["dist"])
     d = torch.cat(dists).cpu().numpy()
     act, no = d[flags[order] == 1], d[flags[order] == 0]
     row = {k: float(v) / len(order) for k, v in sums.items()}
     row.update(
         epoch=epoch + 1,
         beta=beta,
+        lr=lr_at(epoch, cfg),
         min_action=float(act.min()) if act.size else None,
         max_no_action=float(no.max()) if no.size else None,
     )
