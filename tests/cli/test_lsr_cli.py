@@ -139,6 +139,12 @@ def test_train_with_the_authors_recipe(run, root, tmp_path, capsys):
     cfg = json.loads((tmp_path / "r" / "model.json").read_text())["cfg"]
     assert cfg["model"]["arch"] == "tiny" and cfg["action_latent"] == "sample"
     assert cfg["recon_weight"] == 0.5 and cfg["lr_steps"] == [[20, 1e-4], [300, 1e-5]]
+    argv = ["lsr", "train", str(data), "--recipe", "authors", "--action-latent", "mean",
+            "--epochs", "1", "--batch-size", "4", "--quiet",
+            "--out", str(tmp_path / "m")]  # fmt: skip
+    assert main(argv) == 0
+    cfg = json.loads((tmp_path / "m" / "model.json").read_text())["cfg"]
+    assert cfg["action_latent"] == "mean" and cfg["recon_weight"] == 0.5  # one choice changed
 
 
 @pytest.mark.parametrize(

@@ -207,6 +207,12 @@ def _register_train(group: argparse._SubParsersAction) -> None:
         "data; see docs/lsr.md)",
     )
     t.add_argument(
+        "--action-latent",
+        choices=("mean", "sample"),
+        help="codes the action term and the d_m rule compare: posterior means or one posterior "
+        "sample per image (default: the recipe's, mean or sample)",
+    )
+    t.add_argument(
         "--preset",
         choices=("cpu", "paper", "authors"),
         help="network: cpu (≈1.4 M parameters), paper (≈54 M) or authors (their tiny ResNet, "
@@ -465,6 +471,7 @@ def _run_train(args: argparse.Namespace) -> int:
             epochs=args.epochs,
             preset=args.preset,
             recipe=args.recipe,
+            action_latent=args.action_latent,
             width=args.width,
             batch_size=args.batch_size,
             device=args.device,

@@ -165,6 +165,7 @@ def train_job(
     epochs: int = 500,
     preset: str | None = None,
     recipe: str = "clothlab",
+    action_latent: str | None = None,
     width: int | None = None,
     batch_size: int = 64,
     device: str = "cpu",
@@ -183,8 +184,8 @@ def train_job(
     :class:`~clothlab.analysis.lsr.losses.LSRTrainCfg` and the model preset
     (:meth:`~clothlab.analysis.lsr.models.VAECfg.preset`); ``width`` overrides the preset's.
     ``recipe`` names a set of training choices (:data:`~clothlab.analysis.lsr.losses.
-    TRAIN_RECIPES`); ``preset`` defaults to the recipe's. ``beta_max`` and ``gamma`` default to
-    Paper B's scaled to the image size
+    TRAIN_RECIPES`); ``preset`` and ``action_latent`` default to the recipe's. ``beta_max`` and
+    ``gamma`` default to Paper B's scaled to the image size
     (:func:`~clothlab.analysis.lsr.losses.pixel_scaled_weights`).
     """
     from clothlab.analysis.lsr.data import load_pair_dataset
@@ -226,7 +227,10 @@ def train_job(
         beta_max=beta_max,
         gamma=gamma,
         precision=precision,
-        **TRAIN_RECIPES[recipe],
+        **{
+            **TRAIN_RECIPES[recipe],
+            **({} if action_latent is None else {"action_latent": action_latent}),
+        },
     )
     run = train_mapping(data, cfg, out, resume=resume, progress=progress)
     info = run.info
