@@ -124,6 +124,29 @@ def test_bad_tau_range_and_unbuilt_plan_exit_2(run, root, images, tmp_path, caps
     assert "lsr build" in capsys.readouterr().err
 
 
+def test_dataset_lighting_settings_reach_the_hard_renderer(tmp_path, capsys):
+    import numpy as np
+
+    from clothlab.analysis.lsr.data import load_pair_dataset
+
+    base = ["lsr", "dataset", "stacking", "--variant", "hard", "--pairs", "6", "--image-size",
+            "32", "--seed", "4"]  # fmt: skip
+    assert main([*base, "--out", str(tmp_path / "d")]) == 0
+    argv = [*base, "--light-gain", "1,1", "--light-gradient", "0", "--light-tint", "0",
+            "--out", str(tmp_path / "flat")]  # fmt: skip
+    assert main(argv) == 0
+    meta = json.loads((tmp_path / "flat" / "manifest.json").read_text())["meta"]["cfg"]["render"]
+    assert (meta["gain_range"], meta["gradient_max"], meta["tint"]) == ([1.0, 1.0], 0.0, 0.0)
+    lit, flat = (load_pair_dataset(tmp_path / n).images for n in ("d", "flat"))
+    assert lit.shape == flat.shape and not np.array_equal(lit, flat)  # the light changed them
+    bad = ["lsr", "dataset", "stacking", "--pairs", "6", "--light-tint", "0", "--out",
+           str(tmp_path / "n")]  # fmt: skip
+    assert main(bad) == 2
+    assert "hard variant only" in capsys.readouterr().err
+    assert main([*base, "--light-gain", "1", "--out", str(tmp_path / "b")]) == 2
+    assert "--light-gain takes LO,HI" in capsys.readouterr().err
+
+
 def test_train_with_the_authors_recipe(run, root, tmp_path, capsys):
     argv = ["lsr", "train", str(root / "data"), "--recipe", "authors", "--epochs", "1",
             "--quiet", "--out", str(tmp_path / "bad")]  # fmt: skip

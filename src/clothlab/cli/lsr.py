@@ -80,6 +80,23 @@ def _register_dataset(group: argparse._SubParsersAction) -> None:
     s.add_argument(
         "--seed", type=int, default=0, metavar="N", help="seed of the whole set (default 0)"
     )
+    s.add_argument(
+        "--light-gain",
+        metavar="LO,HI",
+        help="hard only: range of the global light gain (default 0.65,1.1; 1 = unlit colours)",
+    )
+    s.add_argument(
+        "--light-gradient",
+        type=float,
+        metavar="G",
+        help="hard only: largest relative gain change across half the image (default 0.25)",
+    )
+    s.add_argument(
+        "--light-tint",
+        type=float,
+        metavar="T",
+        help="hard only: half-width of the per-channel gain factor around 1 (default 0.08)",
+    )
     s.add_argument("--overwrite", action="store_true", help="replace an existing DIR")
     s.add_argument("--out", required=True, metavar="DIR", help="dataset folder to write")
     s.set_defaults(run=_run_dataset_stacking)
@@ -400,13 +417,13 @@ def _register_eval(group: argparse._SubParsersAction) -> None:
     e.set_defaults(run=_run_eval)
 
 
-def _tau_range(text: str | None) -> tuple[float, float] | None:
+def _tau_range(text: str | None, flag: str = "--tau-range") -> tuple[float, float] | None:
     if text is None:
         return None
     try:
         lo, hi = (float(v) for v in text.split(","))
     except ValueError:
-        raise ConfigError(f"--tau-range takes LO,HI (two numbers), got {text!r}") from None
+        raise ConfigError(f"{flag} takes LO,HI (two numbers), got {text!r}") from None
     return lo, hi
 
 
@@ -422,6 +439,9 @@ def _run_dataset_stacking(args: argparse.Namespace) -> int:
             image_size=args.image_size,
             seed=args.seed,
             overwrite=args.overwrite,
+            gain_range=_tau_range(args.light_gain, "--light-gain"),
+            gradient_max=args.light_gradient,
+            tint=args.light_tint,
         ).text
     )
     return 0

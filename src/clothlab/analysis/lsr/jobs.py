@@ -108,6 +108,9 @@ def dataset_stacking_job(
     image_size: int = 256,
     seed: int = 0,
     overwrite: bool = False,
+    gain_range: tuple[float, float] | None = None,
+    gradient_max: float | None = None,
+    tint: float | None = None,
 ) -> LsrSummary:
     """Render box-stacking training tuples into a pair-dataset folder (``lsr dataset stacking``).
 
@@ -119,15 +122,31 @@ def dataset_stacking_job(
         image_size: Image side [px] (Paper B: 256).
         seed: Seed of states, actions, noise and lighting.
         overwrite: Replace an existing folder.
+        gain_range: Hard variant's light gain range (default: :class:`StackRenderCfg`'s).
+        gradient_max: Hard variant's largest gain gradient (default: the same).
+        tint: Hard variant's per-channel tint half-width (default: the same).
+
+    Raises:
+        ConfigError: A lighting setting given for the normal variant (it has fixed light).
     """
     from clothlab.analysis.lsr.stacking_pairs import StackPairsCfg, write_stacking_dataset
     from clothlab.analysis.lsr.stacking_render import StackRenderCfg
 
+    light = {
+        k: v
+        for k, v in (("gain_range", gain_range), ("gradient_max", gradient_max), ("tint", tint))
+        if v is not None
+    }
+    if light and variant != "hard":
+        raise ConfigError(
+            f"the lighting settings {sorted(light)} apply to the hard variant only; the normal "
+            "variant has fixed light (add --variant hard)"
+        )
     cfg = StackPairsCfg(
         n_pairs=n_pairs,
         no_action_fraction=no_action_fraction,
         seed=seed,
-        render=StackRenderCfg(variant=variant, image_size=image_size),
+        render=StackRenderCfg(variant=variant, image_size=image_size, **light),
     )
     folder = write_stacking_dataset(out, cfg, overwrite=overwrite)
     m = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
