@@ -2,7 +2,8 @@
 
 Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start, shirt, head,
 seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
-``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0) and, where ``--lift`` is given,
+``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer
+the centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
 ``StrategyDressing.release_lift_m`` to it, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial.
@@ -56,10 +57,13 @@ def main() -> None:
                     help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
     ap.add_argument("--centre-range", type=float, default=None,
                     help="StrategyDressing.centre_range_m (default 0.03)")  # fmt: skip
+    ap.add_argument("--steer", choices=("free_area", "ring_oracle"), default=None,
+                    help="StrategyDressing.steer_by (default free_area; ring_oracle steers by "
+                    "the simulated neck ring: privileged, a diagnosis)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
-    from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.baselines.dressing import StrategyDressing, ring_offset
     from clothlab.protocols.runner import RunCfg, run_trial, trial_dir
 
     if not (a.run / "run.json").is_file():
@@ -87,6 +91,8 @@ def main() -> None:
         StrategyDressing.centre_range_m = a.centre_range
     if a.balance is not None:
         StrategyDressing.free_balance = a.balance
+    if a.steer is not None:
+        StrategyDressing.steer_by = a.steer
     if a.table_drop:
         _drop_table(a.table_drop)
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
@@ -94,9 +100,11 @@ def main() -> None:
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]
     hx, hy = rec.meta["head"]["xy_m"]
     radial = np.hypot(ring[:, 0] - hx, ring[:, 1] - hy)
+    off = ring_offset(rec.final["positions"], rec.meta["neck_ring"], (hx, hy))
     print(f"MAN {segment['phases']['MAN']}; " + "; ".join(segment["notes"]))
     print(f"neck ring z {ring[:, 2].min():.3f}–{ring[:, 2].max():.3f} m, "
-          f"{radial.min():.3f}–{radial.max():.3f} m from the head's axis")  # fmt: skip
+          f"{radial.min():.3f}–{radial.max():.3f} m from the head's axis; its centroid "
+          f"({off[0]:+.3f}, {off[1]:+.3f}) m off it")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -361,3 +361,83 @@ def test_the_centring_stays_within_its_range_of_the_heads_axis(reach):
     assert not s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))  # out of time
     dy = np.array([c[1] for c in goes]) - head.xy_m[1]
     assert dy.min() == pytest.approx(-reach) and dy.max() <= 1e-12
+
+
+def test_the_ring_offset_is_the_rings_area_centroid_off_the_axis():
+    from clothlab.protocols.baselines.dressing import ring_offset
+
+    t = np.linspace(0.0, 2.0 * np.pi, 40, endpoint=False)
+    # a 6 cm ring centred at (0.01, -0.02) off an axis at (0.2, 0.1), its vertices crowded on
+    # one side: the area centroid ignores the crowding, a vertex mean would not
+    t = np.r_[t, np.linspace(0.0, 0.5, 30)]
+    t.sort()
+    ring = np.c_[0.21 + 0.06 * np.cos(t), 0.08 + 0.06 * np.sin(t), np.full(t.size, 0.9)]
+    pos = np.vstack([np.zeros((5, 3)), ring])
+    idx = np.arange(5, 5 + len(t))
+    np.testing.assert_allclose(ring_offset(pos, idx, (0.2, 0.1)), [0.01, -0.02], atol=2e-4)
+    assert np.linalg.norm(ring[:, :2].mean(0) - [0.21, 0.08]) > 0.01
+    flat = np.c_[np.linspace(0, 1, 4), np.zeros(4), np.zeros(4)]  # zero area: the mean
+    np.testing.assert_allclose(ring_offset(flat, range(4), (0.0, 0.0)), [0.5, 0.0])
+
+
+def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centred():
+    """A ring that follows the team 1:1 from a 4 cm, −3 cm offset: the team corrects x and y."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.steer_by, s.wiggle_m, s.centre_range_m = "ring_oracle", 0.0, 0.06
+    state = {"centre": np.array([*head.xy_m, 1.0])}
+
+    def go(trial, centre, opening, yaw):
+        state["centre"] = np.array(centre, float)
+
+    s._go = go
+    s._retreat = lambda trial, hover: None
+    s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
+    s._too_strong = lambda trial, obs=None: False
+    s._free_halves = lambda obs, head, yaw: (0.0, 0.0)  # the free-area rule would never go down
+    s._rim_cloth = lambda obs, head, yaw: [1.0, 1.0]
+    s._ring_offset = lambda trial, h: state["centre"][:2] - np.asarray(h.xy_m) + [0.04, -0.03]
+    descended = []
+    s._descend = lambda trial, h, table_z, centre, rng: descended.append(centre.copy()) or True
+    events = []
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        observe=lambda: None,
+        episode=SimpleNamespace(event=lambda kind, **d: events.append((kind, d)),
+                                wait=lambda t: None),
+    )  # fmt: skip
+    hover = s._hover_height(head, shirt, 0.73)
+    assert s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))
+    found = [d for k, d in events if k == "opening_found"]
+    assert len(found) == 1 and len(descended) == 1
+    # the team stands where the ring sits over the axis: 4 cm to -x, 3 cm to +y of the head
+    np.testing.assert_allclose(descended[0][:2] - head.xy_m, [-0.04, 0.03], atol=0.0101)
+    offsets = [d["ring_offset_m"] for k, d in events if k == "centring"]
+    assert np.hypot(*offsets[0]) == pytest.approx(0.05) and np.hypot(*offsets[-1]) <= 0.01
+
+
+def test_an_unknown_steering_rule_is_refused():
+    from types import SimpleNamespace
+
+    from clothlab.errors import ConfigError
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    s.steer_by = "psychic"
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(head=lambda: None, garment=lambda: None),
+        episode=SimpleNamespace(spawn_rng=lambda: None,
+                                world=SimpleNamespace(cfg=SimpleNamespace(
+                                    table=SimpleNamespace(height_m=0.73)))),
+        start="pg2",
+    )  # fmt: skip
+    with pytest.raises(ConfigError, match="steer_by"):
+        s.run(trial)

@@ -49,7 +49,7 @@ from typing import ClassVar
 import numpy as np
 
 from clothlab.cloth.start import get_start
-from clothlab.errors import ClothlabError
+from clothlab.errors import ClothlabError, ConfigError
 from clothlab.protocols.setup import TrialSetupCfg
 from clothlab.protocols.strategy import Strategy, TrialRun
 from clothlab.robots.ik import Pose
@@ -81,6 +81,31 @@ def centring_move(left: float, right: float, gain_m: float) -> float:
     not read from the picture yet.
     """
     return gain_m * (left - right)
+
+
+STEER_BY = ("free_area", "ring_oracle")
+"""How the centring finds the opening: ``free_area`` (the top view's free halves of the head,
+the baseline) or ``ring_oracle`` (the simulated neck ring's centroid: privileged state, for
+diagnosing the motion, not for score sheets)."""
+
+
+def ring_offset(positions: np.ndarray, neck_ring, axis_xy) -> np.ndarray:
+    """World x, y of the neck ring's area centroid minus the head's axis [m].
+
+    The ring's vertices, projected on the table plane in their order round the collar, make a
+    polygon; its area centroid (the shoelace formula) does not lean towards where the vertices
+    are denser. A degenerate (zero-area) ring gives its vertices' mean.
+    """
+    ring = np.asarray(positions, dtype=float)[np.asarray(neck_ring, dtype=int), :2]
+    x, y = ring[:, 0], ring[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = 0.5 * cross.sum()
+    if abs(area) < 1e-12:
+        centroid = ring.mean(axis=0)
+    else:
+        centroid = np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * area)
+    return centroid - np.asarray(axis_xy, dtype=float)
 
 
 class StrategyDressing(Strategy):
@@ -123,6 +148,14 @@ class StrategyDressing(Strategy):
     """Standard deviation of the random wiggle in x and z [m] ..."""
     wiggle_yaw_rad = 0.06
     """... and about z [rad]."""
+    steer_by = "free_area"
+    """One of :data:`STEER_BY`. ``ring_oracle`` moves the team in x and y by ``oracle_gain``
+    times the neck ring's offset from the head's axis each step (within ``centre_range_m``) and
+    goes down once it is within ``oracle_tolerance_m``; the free-area rule is then unused."""
+    oracle_gain = 0.7
+    """``ring_oracle``: share of the ring's offset corrected per step [-] ..."""
+    oracle_tolerance_m = 0.01
+    """... and the offset at which the opening counts as found [m]."""
     dressing_steps = 14
     """Most dressing steps of one attempt (its time limit) [-]."""
     attempts = 3
@@ -186,7 +219,11 @@ class StrategyDressing(Strategy):
         if trial.start != "pg2" and not self._second_collar(trial, shirt):
             return
         table_z = trial.episode.world.cfg.table.height_m
+        if self.steer_by not in STEER_BY:
+            raise ConfigError(f"steer_by must be one of {STEER_BY}, got {self.steer_by!r}")
         with trial.phase("MAN", 0):
+            if self.steer_by == "ring_oracle":
+                trial.episode.event("privileged_state", steer_by=self.steer_by)
             hover = self._hover_height(head, shirt, table_z)
             for attempt in range(self.attempts):
                 trial.episode.event("dressing_attempt", attempt=attempt + 1)
@@ -295,16 +332,29 @@ class StrategyDressing(Strategy):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
             left, right = self._free_halves(obs, head, yaw)
+            oracle = self.steer_by == "ring_oracle"
+            offset = self._ring_offset(trial, head) if oracle else None
             trial.episode.event(
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
                 y_m=float(centre[1]), z_m=float(centre[2]),
+                **({"ring_offset_m": [float(v) for v in offset]} if oracle else {}),
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
-            if self.opening_ready(left, right):
+            ready = (
+                float(np.hypot(*offset)) <= self.oracle_tolerance_m
+                if oracle
+                else self.opening_ready(left, right)
+            )
+            if ready:
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
             wiggle = rng.normal(0.0, self.wiggle_m, 2)
-            move = centring_move(left, right, self.centre_gain_m)
             reach = self.centre_range_m
+            if oracle:
+                move = -self.oracle_gain * offset[1]
+                x = centre[0] - self.oracle_gain * offset[0]
+                centre[0] = np.clip(x, hx - reach, hx + reach)
+            else:
+                move = centring_move(left, right, self.centre_gain_m)
             centre[1] = np.clip(centre[1] + move + wiggle[0], hy - reach, hy + reach)
             centre[2] = max(centre[2] - self.step_down_m + wiggle[1], floor)
             yaw = float(np.clip(yaw + rng.normal(0.0, self.wiggle_yaw_rad), -0.2, 0.2))
@@ -415,6 +465,11 @@ class StrategyDressing(Strategy):
         from clothlab.protocols.baselines.vision import head_free_halves
 
         return head_free_halves(obs, head.xy_m, head.head.radius_m, yaw + np.pi / 2)
+
+    def _ring_offset(self, trial: TrialRun, head) -> np.ndarray:
+        """``ring_oracle``: the simulated neck ring's centroid minus the head's axis, x, y [m]."""
+        world = trial.episode.world
+        return ring_offset(world.positions(), world.mesh.neck_ring, head.xy_m)
 
     def _rim_cloth(self, obs, head, yaw: float) -> list[float]:
         """Cloth fraction just outside each half of the head's circle, as the centring records it.
