@@ -152,6 +152,10 @@ def test_train_with_the_authors_recipe(run, root, tmp_path, capsys):
             "--quiet", "--out", str(tmp_path / "bad")]  # fmt: skip
     assert main(argv) == 2  # the 32 px set is too small for the authors' network
     assert "multiple of 128" in capsys.readouterr().err
+    argv = ["lsr", "train", str(root / "data"), "--recipe", "authors", "--width", "8",
+            "--quiet", "--out", str(tmp_path / "w")]  # fmt: skip
+    assert main(argv) == 2  # their network has no width to set
+    assert "fixed" in capsys.readouterr().err
     data = tmp_path / "d128"
     assert main(["lsr", "dataset", "stacking", "--pairs", "4", "--image-size", "128",
                  "--out", str(data)]) == 0  # fmt: skip

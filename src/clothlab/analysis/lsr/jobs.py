@@ -229,6 +229,11 @@ def train_job(
         "image_size": int(manifest["image_shape"][0]),
     }
     if width is not None:
+        if VAECfg.preset(preset).arch == "tiny":
+            raise ConfigError(
+                f"--width sizes clothlab's ResNet; the {preset} preset is the authors' fixed "
+                "network (leave --width out, or pick --preset cpu or paper)"
+            )
         overrides["width"] = width
     if epochs < 1 or batch_size < 1:
         raise ConfigError(f"epochs and batch size must be >= 1, got {epochs} and {batch_size}")
