@@ -147,6 +147,21 @@ def test_dataset_lighting_settings_reach_the_hard_renderer(tmp_path, capsys):
     assert "--light-gain takes LO,HI" in capsys.readouterr().err
 
 
+def test_train_offers_exactly_the_registered_recipes_and_presets():
+    import argparse
+
+    from clothlab.analysis.lsr.losses import RECIPE_PRESETS, TRAIN_RECIPES
+    from clothlab.analysis.lsr.models import PRESETS
+    from clothlab.cli.lsr import _register_train
+
+    group = argparse.ArgumentParser().add_subparsers()
+    _register_train(group)
+    train = group.choices["train"]
+    choices = {a.dest: a.choices for a in train._actions if a.choices}
+    assert set(choices["recipe"]) == set(TRAIN_RECIPES) == set(RECIPE_PRESETS)
+    assert set(choices["preset"]) == set(PRESETS)
+
+
 def test_train_with_the_authors_recipe(run, root, tmp_path, capsys):
     argv = ["lsr", "train", str(root / "data"), "--recipe", "authors", "--epochs", "1",
             "--quiet", "--out", str(tmp_path / "bad")]  # fmt: skip

@@ -417,7 +417,8 @@ def _register_eval(group: argparse._SubParsersAction) -> None:
     e.set_defaults(run=_run_eval)
 
 
-def _tau_range(text: str | None, flag: str = "--tau-range") -> tuple[float, float] | None:
+def _float_pair(text: str | None, flag: str) -> tuple[float, float] | None:
+    """``LO,HI`` from the command line as two floats (None stays None)."""
     if text is None:
         return None
     try:
@@ -439,7 +440,7 @@ def _run_dataset_stacking(args: argparse.Namespace) -> int:
             image_size=args.image_size,
             seed=args.seed,
             overwrite=args.overwrite,
-            gain_range=_tau_range(args.light_gain, "--light-gain"),
+            gain_range=_float_pair(args.light_gain, "--light-gain"),
             gradient_max=args.light_gradient,
             tint=args.light_tint,
         ).text
@@ -516,7 +517,7 @@ def _run_build(args: argparse.Namespace) -> int:
             args.run_dir,
             tau=args.tau,
             c_max=args.c_max,
-            tau_range=_tau_range(args.tau_range),
+            tau_range=_float_pair(args.tau_range, "--tau-range"),
             directed=args.directed,
             strategy=args.strategy,
             apn_epochs=args.apn_epochs,

@@ -164,7 +164,7 @@ def test_lr_steps_switch_the_rate_at_their_epochs():
     ]  # fmt: skip
     assert lr_at(400, LSRTrainCfg()) == 1e-3
     assert LSRTrainCfg(lr_steps=[[20, 1e-4]]).lr_steps == ((20, 1e-4),)  # from JSON lists
-    for bad in (((300, 1e-5), (20, 1e-4)), ((-1, 1e-4),), ((5, 0.0),)):
+    for bad in (((300, 1e-5), (20, 1e-4)), ((-1, 1e-4),), ((5, 0.0),), ((20.5, 1e-4),)):
         with pytest.raises(ConfigError, match="lr_steps"):
             LSRTrainCfg(lr_steps=bad)
     with pytest.raises(ConfigError, match="action_latent"):

@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from clothlab.analysis.lsr.models import VAECfg
+from clothlab.analysis.lsr.models import VAECfg, reparameterise
 from clothlab.errors import ConfigError
 
 __all__ = [
@@ -123,9 +123,10 @@ class LSRTrainCfg:
                 f"action_latent must be one of {ACTION_LATENTS}, got {self.action_latent!r}"
             )
         steps = [(int(e), float(r)) for e, r in self.lr_steps]
-        if any(e < 0 or r <= 0 for e, r in steps) or steps != sorted(steps):
+        whole = all(int(e) == e for e, _ in self.lr_steps)
+        if not whole or any(e < 0 or r <= 0 for e, r in steps) or steps != sorted(steps):
             raise ConfigError(
-                f"lr_steps must be (epoch >= 0, lr > 0) pairs with epochs ascending, got "
+                f"lr_steps must be (whole epoch >= 0, lr > 0) pairs with epochs ascending, got "
                 f"{self.lr_steps!r}"
             )
         object.__setattr__(self, "lr_steps", tuple(steps))
@@ -223,11 +224,9 @@ def action_terms(d: Any, a: Any, dm: float) -> Any:
 
 def action_codes(mu: Any, logvar: Any, how: str) -> Any:
     """The codes the action term compares: ``mu``, or a fresh sample for ``how="sample"``."""
-    import torch
-
     if how == "mean" or logvar is None:
         return mu
-    return mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
+    return reparameterise(mu, logvar)
 
 
 def recon_loss(x_hat: Any, x: Any) -> Any:

@@ -35,7 +35,15 @@ from typing import Any
 
 from clothlab.errors import ConfigError, UnknownNameError
 
-__all__ = ["ARCHS", "MODEL_KINDS", "PRESETS", "VAECfg", "build_mapping_model", "parameter_count"]
+__all__ = [
+    "ARCHS",
+    "MODEL_KINDS",
+    "PRESETS",
+    "VAECfg",
+    "build_mapping_model",
+    "parameter_count",
+    "reparameterise",
+]
 
 MODEL_KINDS = ("vae", "ae", "siamese")
 """``vae``: Paper B; ``ae``: deterministic autoencoder; ``siamese``: encoder only."""
@@ -247,7 +255,7 @@ def _modules() -> dict[str, type]:
             mu, logvar = self.encode(x)
             z = mu
             if logvar is not None and sample and self.training:
-                z = mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
+                z = reparameterise(mu, logvar)
             x_hat = None if self.decoder is None else self.decode(z)
             return x_hat, mu, logvar, z
 
@@ -257,6 +265,13 @@ def _modules() -> dict[str, type]:
         "TinyDown": TinyDown,
         "TinyUp": TinyUp,
     }
+
+
+def reparameterise(mu: Any, logvar: Any) -> Any:
+    """A posterior sample ``mu + ε · exp(logvar / 2)``, ``ε ~ N(0, 1)`` (torch tensors)."""
+    import torch
+
+    return mu + torch.randn_like(mu) * torch.exp(0.5 * logvar)
 
 
 def build_mapping_model(cfg: VAECfg | None = None) -> Any:
