@@ -4,7 +4,8 @@ Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start,
 seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
 ``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer
 the centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
-``StrategyDressing.release_lift_m`` to it, writes the trial's folder
+``StrategyDressing.release_lift_m`` to it, ``--jersey-stretch`` to give the shirt a softer
+(or stiffer) knit, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial.
 
@@ -40,6 +41,18 @@ def _drop_table(drop_m: float) -> None:
     runner.trial_scene = lowered
 
 
+def _soften_jersey(stiffness_n_m: float) -> None:
+    """Give the registered cotton jersey this stretch and area stiffness [N/m]."""
+    import dataclasses
+
+    from clothlab.cloth.materials import MATERIALS
+
+    jersey = MATERIALS["cotton-jersey"]
+    MATERIALS["cotton-jersey"] = dataclasses.replace(
+        jersey, stretch_stiffness_n_m=stiffness_n_m, area_stiffness_n_m=stiffness_n_m
+    )
+
+
 def main() -> None:
     """Parse, run the trial, print."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -60,6 +73,9 @@ def main() -> None:
     ap.add_argument("--steer", choices=("free_area", "ring_oracle"), default=None,
                     help="StrategyDressing.steer_by (default free_area; ring_oracle steers by "
                     "the simulated neck ring: privileged, a diagnosis)")  # fmt: skip
+    ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",
+                    help="the cotton-jersey material's stretch and area stiffness (default "
+                    "1500 N/m): a softer or stiffer shirt, collar included")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -95,6 +111,10 @@ def main() -> None:
         StrategyDressing.steer_by = a.steer
     if a.table_drop:
         _drop_table(a.table_drop)
+    if a.jersey_stretch is not None:
+        if not a.jersey_stretch > 0.0:
+            ap.error(f"--jersey-stretch must be positive, got {a.jersey_stretch}")
+        _soften_jersey(a.jersey_stretch)
     segment = run_trial(RunCfg(**config), a.trial, a.out)["segments"][0]
     rec = read_recording(trial_dir(a.out, a.trial) / "recording.h5")
     ring = rec.final["positions"][np.array(rec.meta["neck_ring"])]
