@@ -381,7 +381,11 @@ def test_the_ring_offset_is_the_rings_area_centroid_off_the_axis():
 
 
 def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centred():
-    """A ring that follows the team 1:1 from a 4 cm, −3 cm offset: the team corrects x and y."""
+    """A ring that follows the team 1:1 from a 4 cm, −3 cm offset: the team corrects y only.
+
+    Along the formation the hands hold the ring's ends: its x offset stays, the hands stay
+    symmetric about the head, and the opening counts as found once y is centred.
+    """
     from types import SimpleNamespace
 
     from clothlab.cloth.tshirt import get_tshirt
@@ -418,10 +422,13 @@ def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centre
     assert s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))
     found = [d for k, d in events if k == "opening_found"]
     assert len(found) == 1 and len(descended) == 1
-    # the team stands where the ring sits over the axis: 4 cm to -x, 3 cm to +y of the head
-    np.testing.assert_allclose(descended[0][:2] - head.xy_m, [-0.04, 0.03], atol=0.0101)
+    # the team stands where the ring sits over the axis across the formation: 3 cm to +y of the
+    # head, and still over it in x
+    np.testing.assert_allclose(descended[0][:2] - head.xy_m, [0.0, 0.03], atol=0.0101)
+    assert descended[0][0] == pytest.approx(head.xy_m[0], abs=1e-12)
     offsets = [d["ring_offset_m"] for k, d in events if k == "centring"]
-    assert np.hypot(*offsets[0]) == pytest.approx(0.05) and np.hypot(*offsets[-1]) <= 0.01
+    assert np.hypot(*offsets[0]) == pytest.approx(0.05) and abs(offsets[-1][1]) <= 0.01
+    assert offsets[-1][0] == pytest.approx(0.04)
 
 
 def test_an_unknown_steering_rule_is_refused():

@@ -149,13 +149,18 @@ class StrategyDressing(Strategy):
     wiggle_yaw_rad = 0.06
     """... and about z [rad]."""
     steer_by = "free_area"
-    """One of :data:`STEER_BY`. ``ring_oracle`` moves the team in x and y by ``oracle_gain``
-    times the neck ring's offset from the head's axis each step (within ``centre_range_m``) and
-    goes down once it is within ``oracle_tolerance_m``; the free-area rule is then unused."""
+    """One of :data:`STEER_BY`. ``ring_oracle`` moves the team in y by ``oracle_gain`` times the
+    neck ring's offset from the head's axis across the formation each step (within
+    ``centre_range_m``) and goes down once that offset is within ``oracle_tolerance_m``; the
+    free-area rule is then unused. Like the free-area rule it leaves x alone: along the
+    formation the hands hold the ring's ends, beside the head on either side, and the ring's
+    centroid there shows the arcs' shape, not a misplaced opening; moving the team after it
+    brings one hand to the head, and the descent then cannot get below the cut (measured: an
+    x correction of 1.2 cm kept the hands of a centred team 4 cm above it)."""
     oracle_gain = 0.7
     """``ring_oracle``: share of the ring's offset corrected per step [-] ..."""
     oracle_tolerance_m = 0.01
-    """... and the offset at which the opening counts as found [m]."""
+    """... and the offset across the formation at which the opening counts as found [m]."""
     dressing_steps = 14
     """Most dressing steps of one attempt (its time limit) [-]."""
     attempts = 3
@@ -340,7 +345,7 @@ class StrategyDressing(Strategy):
                 **({"ring_offset_m": [float(v) for v in offset]} if oracle else {}),
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
             ready = (
-                float(np.hypot(*offset)) <= self.oracle_tolerance_m
+                abs(float(offset[1])) <= self.oracle_tolerance_m
                 if oracle
                 else self.opening_ready(left, right)
             )
@@ -351,8 +356,6 @@ class StrategyDressing(Strategy):
             reach = self.centre_range_m
             if oracle:
                 move = -self.oracle_gain * offset[1]
-                x = centre[0] - self.oracle_gain * offset[0]
-                centre[0] = np.clip(x, hx - reach, hx + reach)
             else:
                 move = centring_move(left, right, self.centre_gain_m)
             centre[1] = np.clip(centre[1] + move + wiggle[0], hy - reach, hy + reach)
