@@ -73,6 +73,9 @@ def main() -> None:
     ap.add_argument("--steer", choices=("free_area", "ring_oracle"), default=None,
                     help="StrategyDressing.steer_by (default free_area; ring_oracle steers by "
                     "the simulated neck ring: privileged, a diagnosis)")  # fmt: skip
+    ap.add_argument("--sweep-after-pull", action="store_true",
+                    help="StrategyDressing.sweep_after_pull: the sweep at the pull's depth, "
+                    "after it")  # fmt: skip
     ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",
                     help="the cotton-jersey material's stretch and area stiffness (default "
                     "1500 N/m): a softer or stiffer shirt, collar included")  # fmt: skip
@@ -98,6 +101,7 @@ def main() -> None:
     if config.get("tshirt_measures") is not None:
         config["tshirt_measures"] = tuple(config["tshirt_measures"])
     StrategyDressing.floor_sweep_m, StrategyDressing.floor_pull_m = a.sweep, a.pull
+    StrategyDressing.sweep_after_pull = a.sweep_after_pull
     if a.lift is not None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")

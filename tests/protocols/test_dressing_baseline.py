@@ -258,6 +258,43 @@ def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the
     assert not _hands_clear(s, head, down[-1][0], descent["opening_m"])  # why it must open
 
 
+def test_the_sweep_after_the_pull_runs_at_the_pull_depth_with_the_opened_formation():
+    """``sweep_after_pull``: floor, pull, then the sweep at the pull's depth and opening."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.wiggle_m, s.floor_pull_m, s.floor_sweep_m, s.sweep_after_pull = 0.0, 0.05, 0.04, True
+    log = []
+    s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
+    s._too_strong = lambda trial: False
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        episode=SimpleNamespace(event=lambda kind, **d: log.append(("event", kind, d)),
+                                wait=lambda t: None),
+    )  # fmt: skip
+    start = np.array([*head.xy_m, 1.0])
+    assert s._descend(trial, head, 0.73, start, np.random.default_rng(0))
+    kinds = [e[1] for e in log if e[0] == "event"]
+    assert kinds == ["descent", "floor_pull", "floor_sweep"]
+    k = next(i for i, e in enumerate(log) if e[:2] == ("event", "floor_sweep"))
+    depth = head.planes(0.73)["cut"] - 0.05
+    assert log[k][2]["z_m"] == pytest.approx(depth)
+    after = [e for e in log[k + 1 :] if e[0] == "go"]
+    wide = s.stretch * shirt.neck_width_m
+    y = np.array([e[1][1] - start[1] for e in after])
+    assert y.min() == pytest.approx(-0.04) and y.max() == pytest.approx(0.04) and y[-1] == 0.0
+    for e in after:
+        assert e[1][2] == pytest.approx(depth) and e[2] == pytest.approx(wide)
+        assert _hands_clear(s, head, e[1], e[2])
+
+
 @pytest.mark.parametrize("size", ["sh", "bh"])
 def test_the_descent_holds_the_collar_as_narrow_as_the_hands_clearing_the_head_allow(size):
     """Small head: the narrowest opening whose hands pass below the cut, where the collar held

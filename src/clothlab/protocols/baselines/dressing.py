@@ -187,6 +187,10 @@ class StrategyDressing(Strategy):
     past its widest part [m]; 0: no sweep."""
     sweep_step_m = 0.02
     """The sweep moves in steps of at most this [m]."""
+    sweep_after_pull = False
+    """With a ``floor_pull_m``: sweep after the pull, at its depth and opened formation, instead
+    of at the floor before it (the held neck points lower, dragging each arc further down the
+    head's side)."""
     floor_pull_m = 0.0
     """After the floor (and its sweep), the team opens to ``stretch`` times the neck width, where
     the hands pass beside the head lower down, and goes down to this far below the head's cut
@@ -398,40 +402,55 @@ class StrategyDressing(Strategy):
             yaw = float(rng.normal(0.0, 0.5 * self.wiggle_yaw_rad))
             wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
             self._go(trial, centre + wiggle, opening, yaw)
-        if self.floor_sweep_m > 0.0:  # off the axis the hands are farther from the head
-            trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m)
-            at = 0.0
-            for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
-                # in steps of at most sweep_step_m: one joint-space move across the head can
-                # bring an arm into it (measured: 8 cm each way, one move from -y to +y)
-                n = max(1, int(np.ceil(abs(dy - at) / self.sweep_step_m - 1e-9)))
-                for y in np.linspace(at, dy, n + 1)[1:]:
-                    if self._too_strong(trial):
-                        trial.episode.event("dressing_restart", reason="force")
-                        return False
-                    self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
-                trial.episode.wait(self.step_s)
-                at = dy
+        late = self.sweep_after_pull and self.floor_pull_m > 0.0
+        if self.floor_sweep_m > 0.0 and not late and not self._sweep(trial, centre, opening):
+            return False
         if self.floor_pull_m > 0.0:
-            return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m)
+            return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m, opening)
         return True
 
-    def _pull_down(self, trial: TrialRun, head, table_z: float, centre, neck_w: float) -> bool:
+    def _sweep(self, trial: TrialRun, centre, opening: float) -> bool:
+        """The sweep where the team stands: to −y, to +y, back; False if a force restarts.
+
+        Off the axis the hands are farther from the head (it is round), so a pose clear of the
+        head stays clear.
+        """
+        trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m, z_m=float(centre[2]))
+        at = 0.0
+        for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
+            # in steps of at most sweep_step_m: one joint-space move across the head can bring
+            # an arm into it (measured: 8 cm each way, one move from -y to +y)
+            n = max(1, int(np.ceil(abs(dy - at) / self.sweep_step_m - 1e-9)))
+            for y in np.linspace(at, dy, n + 1)[1:]:
+                if self._too_strong(trial):
+                    trial.episode.event("dressing_restart", reason="force")
+                    return False
+                self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
+            trial.episode.wait(self.step_s)
+            at = dy
+        return True
+
+    def _pull_down(
+        self, trial: TrialRun, head, table_z: float, centre, neck_w: float, opening: float
+    ) -> bool:
         """From the floor, open to ``stretch`` and go down to ``floor_pull_m`` below the cut.
 
         The descent's narrow formation keeps the hands above the cut plane (they would meet the
         head's lower half); opened to ``stretch`` they pass beside it further down. The team
         opens at the floor first (the hands move away from the head), then goes down in 2 cm
         steps, as far as the opened hands clear the head. Where they do not clear it even at
-        the floor (the big head), the team stays. True unless a force restarts the attempt.
+        the floor (the big head), the team stays. With ``sweep_after_pull`` the sweep follows,
+        at the pull's depth and opening (at the floor with the descent's ``opening`` where the
+        pull was skipped). True unless a force restarts the attempt.
         """
+        late = self.sweep_after_pull and self.floor_sweep_m > 0.0
         centre = np.array(centre, dtype=float)
         wide = self.stretch * neck_w
         target = max(head.planes(table_z)["cut"] - self.floor_pull_m,
                      self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
         if target >= centre[2] - 1e-6:
             trial.episode.event("floor_pull", opening_m=wide, z_m=float(centre[2]), skipped=True)
-            return True
+            return self._sweep(trial, centre, opening) if late else True
         trial.episode.event("floor_pull", opening_m=wide, z_m=float(target), skipped=False)
         self._go(trial, centre, wide, 0.0)
         while centre[2] > target + 1e-6:
@@ -441,7 +460,7 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, target)
             self._go(trial, centre, wide, 0.0)
         trial.episode.wait(self.step_s)
-        return True
+        return self._sweep(trial, centre, wide) if late else True
 
     def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
         """The descent's formation: the narrowest whose hands still get below the cut [m].
