@@ -76,6 +76,8 @@ def main() -> None:
     ap.add_argument("--sweep-after-pull", action="store_true",
                     help="StrategyDressing.sweep_after_pull: the sweep at the pull's depth, "
                     "after it")  # fmt: skip
+    ap.add_argument("--twist", type=float, default=0.0, metavar="RAD",
+                    help="StrategyDressing.floor_twist_rad (default 0: off)")  # fmt: skip
     ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",
                     help="the cotton-jersey material's stretch and area stiffness (default "
                     "1500 N/m): a softer or stiffer shirt, collar included")  # fmt: skip
@@ -102,6 +104,9 @@ def main() -> None:
         config["tshirt_measures"] = tuple(config["tshirt_measures"])
     StrategyDressing.floor_sweep_m, StrategyDressing.floor_pull_m = a.sweep, a.pull
     StrategyDressing.sweep_after_pull = a.sweep_after_pull
+    if not 0.0 <= a.twist <= 0.5:
+        ap.error(f"--twist must be between 0 and 0.5 rad, got {a.twist}")
+    StrategyDressing.floor_twist_rad = a.twist
     if a.lift is not None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")

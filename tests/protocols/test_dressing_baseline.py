@@ -295,6 +295,47 @@ def test_the_sweep_after_the_pull_runs_at_the_pull_depth_with_the_opened_formati
         assert _hands_clear(s, head, e[1], e[2])
 
 
+@pytest.mark.parametrize("pull", [0.0, 0.05])
+def test_the_twist_turns_the_formation_both_ways_and_back_at_the_lowest_point(pull):
+    """``floor_twist_rad``: last, at the pull's depth (or the floor), the formation turns to +θ,
+    −θ and back about its centre, in steps of at most ``twist_step_rad``, pausing at each end."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
+    s = StrategyDressing()
+    s.wiggle_m, s.floor_pull_m, s.floor_twist_rad = 0.0, pull, 0.12
+    log = []
+    s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre), opening, yaw))
+    s._too_strong = lambda trial: False
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        episode=SimpleNamespace(event=lambda kind, **d: log.append(("event", kind, d)),
+                                wait=lambda t: log.append(("wait",))),
+    )  # fmt: skip
+    start = np.array([*head.xy_m, 1.0])
+    assert s._descend(trial, head, 0.73, start, np.random.default_rng(0))
+    k = next(i for i, e in enumerate(log) if e[:2] == ("event", "floor_twist"))
+    assert k == max(i for i, e in enumerate(log) if e[0] == "event")  # the last step
+    before = [e for e in log[:k] if e[0] == "go"][-1]
+    turns = [e for e in log[k + 1 :] if e[0] == "go"]
+    yaw = np.array([e[3] for e in turns])
+    assert yaw.max() == pytest.approx(0.12) and yaw.min() == pytest.approx(-0.12)
+    assert yaw[-1] == 0.0 and np.all(np.abs(np.diff(np.r_[0.0, yaw])) <= s.twist_step_rad + 1e-12)
+    paused = [log[i - 1][3] for i in range(k + 1, len(log)) if log[i][0] == "wait"]
+    np.testing.assert_allclose(paused, [0.12, -0.12, 0.0], atol=1e-12)
+    for e in turns:  # where the team stood, as open as it was
+        np.testing.assert_allclose(e[1], before[1])
+        assert e[2] == pytest.approx(before[2])
+    if pull:
+        assert before[1][2] == pytest.approx(head.planes(0.73)["cut"] - pull)
+
+
 @pytest.mark.parametrize("size", ["sh", "bh"])
 def test_the_descent_holds_the_collar_as_narrow_as_the_hands_clearing_the_head_allow(size):
     """Small head: the narrowest opening whose hands pass below the cut, where the collar held

@@ -17,8 +17,9 @@ effectors as a team — a centroid and a formation — and this counterpart foll
    the team moves down, wiggling, to the lowest height its hands can reach without touching
    the head (computed from the head's known shape), and lets go; the shirt slides the rest of
    the way down under its weight. Two optional steps come before letting go, both off by
-   default: a sweep to either side at the floor (``floor_sweep_m``), and a pull further down
-   with the formation opened (``floor_pull_m``).
+   default: a sweep to either side at the floor (``floor_sweep_m``), a pull further down
+   with the formation opened (``floor_pull_m``), and a twist of the formation at the lowest
+   point (``floor_twist_rad``).
 4. **Restart.** An end-effector force above ``force_limit_n``, or a dressing step that runs out
    of time, sends the team back to the pre-position to start again from 2 (up to
    ``attempts`` times).
@@ -191,6 +192,14 @@ class StrategyDressing(Strategy):
     """With a ``floor_pull_m``: sweep after the pull, at its depth and opened formation, instead
     of at the floor before it (the held neck points lower, dragging each arc further down the
     head's side)."""
+    floor_twist_rad = 0.0
+    """Last, at the lowest point the team reached (the pull's depth, or the floor), the
+    formation turns about the vertical through its centre this far one way, then the other,
+    then back, in steps of ``twist_step_rad``: a ring held still on the head's sides by
+    friction slides while it turns, and then the pull down moves it too (a cork twisted as it
+    is drawn) [rad]; 0: no twist."""
+    twist_step_rad = 0.05
+    """The twist turns in steps of at most this [rad]."""
     floor_pull_m = 0.0
     """After the floor (and its sweep), the team opens to ``stretch`` times the neck width, where
     the hands pass beside the head lower down, and goes down to this far below the head's cut
@@ -407,6 +416,23 @@ class StrategyDressing(Strategy):
             return False
         if self.floor_pull_m > 0.0:
             return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m, opening)
+        return self._twist(trial, centre, opening)
+
+    def _twist(self, trial: TrialRun, centre, opening: float) -> bool:
+        """The twist where the team stands (``floor_twist_rad``); False if a force restarts."""
+        if self.floor_twist_rad <= 0.0:
+            return True
+        trial.episode.event("floor_twist", twist_rad=self.floor_twist_rad, z_m=float(centre[2]))
+        at = 0.0
+        for yaw in (self.floor_twist_rad, -self.floor_twist_rad, 0.0):
+            n = max(1, int(np.ceil(abs(yaw - at) / self.twist_step_rad - 1e-9)))
+            for a in np.linspace(at, yaw, n + 1)[1:]:
+                if self._too_strong(trial):
+                    trial.episode.event("dressing_restart", reason="force")
+                    return False
+                self._go(trial, centre, opening, float(a))
+            trial.episode.wait(self.step_s)
+            at = yaw
         return True
 
     def _sweep(self, trial: TrialRun, centre, opening: float) -> bool:
@@ -450,7 +476,9 @@ class StrategyDressing(Strategy):
                      self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
         if target >= centre[2] - 1e-6:
             trial.episode.event("floor_pull", opening_m=wide, z_m=float(centre[2]), skipped=True)
-            return self._sweep(trial, centre, opening) if late else True
+            if late and not self._sweep(trial, centre, opening):
+                return False
+            return self._twist(trial, centre, opening)
         trial.episode.event("floor_pull", opening_m=wide, z_m=float(target), skipped=False)
         self._go(trial, centre, wide, 0.0)
         while centre[2] > target + 1e-6:
@@ -460,7 +488,9 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, target)
             self._go(trial, centre, wide, 0.0)
         trial.episode.wait(self.step_s)
-        return self._sweep(trial, centre, wide) if late else True
+        if late and not self._sweep(trial, centre, wide):
+            return False
+        return self._twist(trial, centre, wide)
 
     def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
         """The descent's formation: the narrowest whose hands still get below the cut [m].
