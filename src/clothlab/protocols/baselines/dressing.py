@@ -423,17 +423,9 @@ class StrategyDressing(Strategy):
         if self.floor_twist_rad <= 0.0:
             return True
         trial.episode.event("floor_twist", twist_rad=self.floor_twist_rad, z_m=float(centre[2]))
-        at = 0.0
-        for yaw in (self.floor_twist_rad, -self.floor_twist_rad, 0.0):
-            n = max(1, int(np.ceil(abs(yaw - at) / self.twist_step_rad - 1e-9)))
-            for a in np.linspace(at, yaw, n + 1)[1:]:
-                if self._too_strong(trial):
-                    trial.episode.event("dressing_restart", reason="force")
-                    return False
-                self._go(trial, centre, opening, float(a))
-            trial.episode.wait(self.step_s)
-            at = yaw
-        return True
+        turn = self.floor_twist_rad
+        return self._stepped(trial, (turn, -turn, 0.0), self.twist_step_rad,
+                             lambda yaw: self._go(trial, centre, opening, yaw))  # fmt: skip
 
     def _sweep(self, trial: TrialRun, centre, opening: float) -> bool:
         """The sweep where the team stands: to −y, to +y, back; False if a force restarts.
@@ -442,18 +434,30 @@ class StrategyDressing(Strategy):
         head stays clear.
         """
         trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m, z_m=float(centre[2]))
+
+        # in steps of at most sweep_step_m: one joint-space move across the head can bring an arm
+        # into it (measured: 8 cm each way, one move from -y to +y)
+        def go(y: float) -> None:
+            self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
+
+        side = self.floor_sweep_m
+        return self._stepped(trial, (-side, side, 0.0), self.sweep_step_m, go)
+
+    def _stepped(self, trial: TrialRun, ends, step: float, go) -> bool:
+        """From 0 through each of ``ends`` in turn, ``go(v)`` in increments of at most ``step``.
+
+        Pauses ``step_s`` at each end; False as soon as a force restarts the attempt.
+        """
         at = 0.0
-        for dy in (-self.floor_sweep_m, self.floor_sweep_m, 0.0):
-            # in steps of at most sweep_step_m: one joint-space move across the head can bring
-            # an arm into it (measured: 8 cm each way, one move from -y to +y)
-            n = max(1, int(np.ceil(abs(dy - at) / self.sweep_step_m - 1e-9)))
-            for y in np.linspace(at, dy, n + 1)[1:]:
+        for end in ends:
+            n = max(1, int(np.ceil(abs(end - at) / step - 1e-9)))
+            for v in np.linspace(at, end, n + 1)[1:]:
                 if self._too_strong(trial):
                     trial.episode.event("dressing_restart", reason="force")
                     return False
-                self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
+                go(float(v))
             trial.episode.wait(self.step_s)
-            at = dy
+            at = end
         return True
 
     def _pull_down(
