@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-_EVENTS = ("opening_found", "descent", "floor_sweep", "floor_pull", "open", "dressing_restart",
-           "dressing_attempt", "head_contact", "head_collision")  # fmt: skip
+_EVENTS = ("opening_found", "descent", "floor_sweep", "floor_pull", "floor_twist", "open",
+           "dressing_restart", "dressing_attempt", "head_contact", "head_collision")  # fmt: skip
 
 
 def main() -> None:
