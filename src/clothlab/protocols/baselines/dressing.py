@@ -411,8 +411,8 @@ class StrategyDressing(Strategy):
             yaw = float(rng.normal(0.0, 0.5 * self.wiggle_yaw_rad))
             wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
             self._go(trial, centre + wiggle, opening, yaw)
-        late = self.sweep_after_pull and self.floor_pull_m > 0.0
-        if self.floor_sweep_m > 0.0 and not late and not self._sweep(trial, centre, opening):
+        late = self.sweep_after_pull and self.floor_pull_m > 0.0  # then _pull_down sweeps
+        if not late and not self._sweep(trial, centre, opening):
             return False
         if self.floor_pull_m > 0.0:
             return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m, opening)
@@ -431,8 +431,10 @@ class StrategyDressing(Strategy):
         """The sweep where the team stands: to −y, to +y, back; False if a force restarts.
 
         Off the axis the hands are farther from the head (it is round), so a pose clear of the
-        head stays clear.
+        head stays clear. Nothing happens without a ``floor_sweep_m``.
         """
+        if self.floor_sweep_m <= 0.0:
+            return True
         trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m, z_m=float(centre[2]))
 
         # in steps of at most sweep_step_m: one joint-space move across the head can bring an arm
@@ -473,14 +475,13 @@ class StrategyDressing(Strategy):
         at the pull's depth and opening (at the floor with the descent's ``opening`` where the
         pull was skipped). True unless a force restarts the attempt.
         """
-        late = self.sweep_after_pull and self.floor_sweep_m > 0.0
         centre = np.array(centre, dtype=float)
         wide = self.stretch * neck_w
         target = max(head.planes(table_z)["cut"] - self.floor_pull_m,
                      self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
         if target >= centre[2] - 1e-6:
             trial.episode.event("floor_pull", opening_m=wide, z_m=float(centre[2]), skipped=True)
-            if late and not self._sweep(trial, centre, opening):
+            if self.sweep_after_pull and not self._sweep(trial, centre, opening):
                 return False
             return self._twist(trial, centre, opening)
         trial.episode.event("floor_pull", opening_m=wide, z_m=float(target), skipped=False)
@@ -492,7 +493,7 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, target)
             self._go(trial, centre, wide, 0.0)
         trial.episode.wait(self.step_s)
-        if late and not self._sweep(trial, centre, wide):
+        if self.sweep_after_pull and not self._sweep(trial, centre, wide):
             return False
         return self._twist(trial, centre, wide)
 
