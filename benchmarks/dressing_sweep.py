@@ -5,7 +5,7 @@ seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
 ``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer
 the centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
 ``StrategyDressing.release_lift_m`` to it, ``--jersey-stretch`` to give the shirt a softer
-(or stiffer) knit, writes the trial's folder
+(or stiffer) knit, ``--collar-stretch`` to give it a rib-knit neckband, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial.
 
@@ -81,6 +81,9 @@ def main() -> None:
     ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",
                     help="the cotton-jersey material's stretch and area stiffness (default "
                     "1500 N/m): a softer or stiffer shirt, collar included")  # fmt: skip
+    ap.add_argument("--collar-stretch", type=float, default=None, metavar="N_PER_M",
+                    help="RunCfg.collar_stretch_n_m: a neckband of this stiffness (default: "
+                    "body fabric)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -112,6 +115,7 @@ def main() -> None:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
+    config["collar_stretch_n_m"] = a.collar_stretch
     if a.centre_range is not None:
         StrategyDressing.centre_range_m = a.centre_range
     if a.balance is not None:

@@ -43,7 +43,12 @@ def test_protocol_run_dressing_refuses_bad_heads_and_shirts(tmp_path, capsys):
     assert "hm-s" in capsys.readouterr().err
     assert main([*base, "--head", "sh", "--start", "pg3"]) == 2  # no such start
     assert "pg2, pg1, cr, ft, fd" in capsys.readouterr().err
+    assert main([*base, "--head", "sh", "--collar-stretch", "1"]) == 2
+    assert "collar stretch stiffness" in capsys.readouterr().err
     towel = ["protocol", "run", "towel", "--start", "pg2", "--head", "sh", "--out", str(tmp_path)]
     assert main(towel) == 2
+    assert "dressing task" in capsys.readouterr().err
+    assert main(["protocol", "run", "towel", "--start", "pg2", "--collar-stretch", "300",
+                 "--out", str(tmp_path)]) == 2  # fmt: skip
     assert "dressing task" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())  # nothing written

@@ -315,3 +315,47 @@ def test_cotton_jersey():
         2e-4,
     )
     assert m.stretch_stiffness_n_m < get_material("cotton-tablecloth").stretch_stiffness_n_m
+
+
+def _centroids(m: GarmentMesh) -> np.ndarray:
+    return m.rest_uv[m.faces].mean(axis=1)
+
+
+@pytest.mark.parametrize(("name", "res"), CASES)
+def test_collar_band_follows_the_neckline(name, res):
+    m, cfg = mesh(name, res), get_tshirt(name)
+    band = m.collar_faces
+    assert band.shape == (len(m.faces),) and band.dtype == bool
+    ring = set(m.neck_ring)
+    touching = np.array([bool(ring.intersection(f)) for f in m.faces.tolist()])
+    assert band[touching].all()  # the first row of triangles on the neckline is band
+    # The rest lie near the neckline, and the band is about its width times the ring's length
+    # (coarse cells are as wide as the band, so only roughly).
+    ring_uv = m.rest_uv[list(m.neck_ring)]
+    d = np.linalg.norm(_centroids(m)[band & ~touching][:, None] - ring_uv[None], axis=2)
+    assert (d.min(axis=1, initial=np.inf) <= cfg.collar_band_m + 0.5 * neck_cell(name, res)).all()
+    p = m.rest_uv[m.faces[band]]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    band_area = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]).sum()
+    assert band_area == pytest.approx(cfg.collar_band_m * cfg.neck_length_m, rel=0.6)
+
+
+def test_a_wider_collar_band_holds_more_triangles():
+    narrow = tshirt_mesh_for(dataclasses.replace(get_tshirt("hm-s"), collar_band_m=0.01))
+    wide = tshirt_mesh_for(dataclasses.replace(get_tshirt("hm-s"), collar_band_m=0.04))
+    assert (narrow.collar_faces <= wide.collar_faces).all()
+    assert wide.collar_faces.sum() > 2 * narrow.collar_faces.sum()
+
+
+@pytest.mark.parametrize(
+    ("changes", "match"),
+    [
+        ({"collar_stretch_n_m": 5.0}, r"collar stretch stiffness"),
+        ({"collar_stretch_n_m": math.inf}, r"collar stretch stiffness"),
+        ({"collar_band_m": 0.001}, r"collar band width"),
+        ({"collar_band_m": 0.1}, r"collar band width"),
+    ],
+)
+def test_collar_refusals(changes, match):
+    with pytest.raises(ConfigError, match=match):
+        dataclasses.replace(get_tshirt("hm-s"), **changes)

@@ -89,3 +89,35 @@ def test_a_captured_frame_advances_the_cloth_one_frame_as_an_uncaptured_one(gate
         return w.positions()
 
     assert np.abs(run(True) - run(False)).max() < 1e-6
+
+
+def _hanging_shirt(collar_stretch_n_m):
+    """hm-s hung by its two neck points in a vertical plane for 0.5 s: (world, ring stretch)."""
+    import dataclasses
+
+    from clothlab.cloth.tshirt import get_tshirt
+
+    shirt = dataclasses.replace(get_tshirt("hm-s"), collar_stretch_n_m=collar_stretch_n_m)
+    scene = SceneCfg(cloth=shirt)
+    mesh = cloth_mesh(scene)
+    flat = mesh.flat_positions(0.01)
+    pos = np.c_[flat[:, 0], flat[:, 2], flat[:, 1] + 1.0]  # u across, w to y, v up; 1 m high
+    w = ClothWorld(scene, mesh, pos)
+    w.anchor("left", [mesh.vertex("neck_left")])
+    w.anchor("right", [mesh.vertex("neck_right")])
+    w.step_frames(500)
+    return w, mesh.ring_length(w.positions()) / mesh.ring_length(pos) - 1.0
+
+
+def test_a_rib_collar_is_the_only_softer_part_and_stretches_more():
+    stiff, stiff_stretch = _hanging_shirt(None)
+    soft, soft_stretch = _hanging_shirt(100.0)
+    ke = soft.model.tri_materials.numpy()[:, 0]
+    band = soft.mesh.collar_faces
+    np.testing.assert_array_equal(ke[band], 100.0)
+    np.testing.assert_array_equal(ke[~band], stiff.cfg.resolved_material.stretch_stiffness_n_m)
+    assert (stiff.model.tri_materials.numpy()[:, 0] == ke[~band][0]).all()
+    # The ring carries the panels below it: the jersey collar stretches ~1 %, a rib band 15×
+    # softer stretches several times as much.
+    assert 0.0 < stiff_stretch < 0.03
+    assert soft_stretch > 5.0 * stiff_stretch

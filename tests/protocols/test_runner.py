@@ -1,5 +1,6 @@
 """The runner: resumable after interruption, seeded per trial, reports rebuilt from recordings."""
 
+import dataclasses
 import json
 
 import pytest
@@ -85,6 +86,21 @@ def test_bad_run_configs_are_refused_with_the_choices():
                strategy="tablecloth-spread")  # fmt: skip
     with pytest.raises(ConfigError, match="does not do task 'towel'"):
         RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="tablecloth-spread")
+
+
+def test_a_run_collar_softens_the_trial_shirts_neckband():
+    from clothlab.protocols.runner import run_cloth, trial_scene
+
+    plain = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                   head="sh")  # fmt: skip
+    rib = dataclasses.replace(plain, collar_stretch_n_m=300)
+    assert run_cloth(plain).collar_stretch_n_m is None
+    assert run_cloth(rib).collar_stretch_n_m == 300.0
+    team = "panda-pair-dressing"
+    assert trial_scene(rib, team).cloth == run_cloth(rib)
+    # the head is made from the same ring: a softer collar changes no measure
+    assert trial_scene(rib, team).head == trial_scene(plain, team).head
+    assert rib.to_dict()["collar_stretch_n_m"] == 300.0
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):

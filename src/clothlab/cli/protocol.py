@@ -45,6 +45,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="custom T-shirt: its measured neck-ring length [m]; the heads are made from it "
         "(default: the simulated shirt's own ring length)",
     )
+    dress.add_argument(
+        "--collar-stretch",
+        type=float,
+        metavar="N_PER_M",
+        help="a rib-knit neckband: the stretch and area stiffness [N/m] of the shirt's 2 cm "
+        "collar band, softer than the body's jersey (1500 N/m); default: the collar is body "
+        "fabric (docs/tshirt.md)",
+    )
     run.add_argument("--strategy", help="strategy (default: the task's baseline)")
     run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
@@ -124,6 +132,7 @@ def run_run(args: argparse.Namespace) -> int:
         strategy=args.strategy or default_strategy(args.task), trials=args.trials,
         preset=args.preset, seed=args.seed, workers=args.workers, head=args.head,
         tshirt_measures=measures, snapshot_every_s=args.snapshot_every,
+        collar_stretch_n_m=args.collar_stretch,
     )  # fmt: skip
     bar = None
     if not args.quiet:

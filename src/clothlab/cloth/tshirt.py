@@ -110,6 +110,12 @@ class TShirtCfg:
     """How much lower the shoulder points are than the neck points [m]."""
     material: str = "cotton-jersey"
     """Name of a material in :data:`clothlab.cloth.materials.MATERIALS`."""
+    collar_stretch_n_m: float | None = None
+    """Membrane stretch and area stiffness of a neckband [N/m]: the triangles within
+    ``collar_band_m`` of the neckline take it instead of the material's (real T-shirt collars are
+    a rib-knit band, stretchier than the body's jersey). ``None``: the collar is body fabric."""
+    collar_band_m: float = 0.02
+    """Width of that neckband, measured from the neckline into each panel [m]."""
     measured_neck_length_m: float | None = None
     """``L_n`` measured on the real shirt [m], where known."""
     description: str = ""
@@ -147,6 +153,11 @@ class TShirtCfg:
                 "m",
             )
         get_material(self.material)
+        if self.collar_stretch_n_m is not None:
+            require_range(
+                f"T-shirt {n!r} collar stretch stiffness", self.collar_stretch_n_m, 10.0, 1e5, "N/m"
+            )
+        require_range(f"T-shirt {n!r} collar band width", self.collar_band_m, 0.005, 0.05, "m")
         if self.neck_width_m > self.body_width_m - 0.10:
             raise ConfigError(
                 f"T-shirt {n!r}: neck width A ({self.neck_width_m:g} m) must be at least 0.1 m "
@@ -271,11 +282,15 @@ class GarmentMesh(ClothMesh):
         points: Named vertices: ``neck_left``, ``neck_right``, ``collar_front``,
             ``collar_back``, ``shoulder_left``, ``shoulder_right``, ``hem_front``, ``hem_back``,
             ``cuff_left``, ``cuff_right`` (top corner of the cuff) and ``cr_grasp``.
+        collar_faces: ``(F,)`` bool: the triangles of the neckband: those with a vertex on the
+            neckline, and those whose centroid lies within :attr:`TShirtCfg.collar_band_m` of
+            their own panel's neckline.
     """
 
     layer: np.ndarray
     neck_ring: tuple[int, ...]
     points: dict[str, int]
+    collar_faces: np.ndarray
 
     def ring_length(self, positions: np.ndarray) -> float:
         """Length of the closed neck ring [m] for ``(N, 3)`` or ``(N, 2)`` vertex positions."""
@@ -381,13 +396,29 @@ def tshirt_mesh(cfg: TShirtCfg, body_cell_m: float, neck_cell_m: float) -> Garme
     }
     # The protocol marks the crumpled start's grasp point in a figure only; clothlab's choice.
     points["cr_grasp"] = points["shoulder_left"]
+    uv = np.concatenate([p_f, p_b[new]])
+    front = np.arange(len(faces)) < len(faces_f)
+    collar = np.zeros(len(faces), dtype=bool)
+    for panel, drop in ((front, cfg.front_drop_m), (~front, cfg.back_drop_m)):
+        neckline = _half_ellipse(0.5 * cfg.neck_width_m, drop, cfg.length_m, 2048)
+        collar[panel] = _near_curve(uv[faces[panel]].mean(axis=1), neckline, cfg.collar_band_m)
+    collar |= np.isin(faces, np.concatenate([front_ring, back_ring])).any(axis=1)
     return GarmentMesh(
-        rest_uv=np.concatenate([p_f, p_b[new]]),
+        rest_uv=uv,
         faces=faces,
         layer=layer,
         neck_ring=tuple(int(i) for i in np.concatenate([front_ring, back_ring])),
         points={k: int(v) for k, v in points.items()},
+        collar_faces=collar,
     )
+
+
+def _near_curve(points: np.ndarray, curve: np.ndarray, distance_m: float) -> np.ndarray:
+    """Whether each of ``(M, 2)`` points lies within ``distance_m`` of a densely sampled curve."""
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(curve).query(points, distance_upper_bound=distance_m)
+    return np.isfinite(d)
 
 
 def tshirt_mesh_for(cfg: TShirtCfg, resolution: ResolutionCfg | str = "default") -> GarmentMesh:

@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 
 from clothlab.cloth.mesh import ClothMesh
-from clothlab.errors import ConfigError
+from clothlab.errors import ConfigError, SimulationError
 from clothlab.platform.engine import import_newton
 from clothlab.platform.kernels import air_drag
 from clothlab.platform.scene import SceneCfg
@@ -139,7 +139,7 @@ class ClothWorld:
 
             self.team_cfg = get_team(cfg.team)
             add_team(b, self.team_cfg, wp)
-        first_edge = len(b.edge_rest_angle)
+        first_edge, first_tri = len(b.edge_rest_angle), len(b.tri_materials)
         b.add_cloth_mesh(
             pos=wp.vec3(0.0, 0.0, 0.0),
             rot=wp.quat_identity(),
@@ -157,6 +157,7 @@ class ClothWorld:
             label="cloth",
         )
         self._add_springs(b, mat)
+        self._soften_collar(b, first_tri)
         # Bending rest angles come from the build positions; a garment is built with its panels
         # overlapping (folded flat at the seams), but its material is smooth there: flat rest.
         b.edge_rest_angle[first_edge:] = [0.0] * (len(b.edge_rest_angle) - first_edge)
@@ -177,6 +178,27 @@ class ClothWorld:
 
             self.robots = {m.prefix: m for m in member_bodies(model, self.team_cfg)}
         return model
+
+    def _soften_collar(self, builder, first_tri: int) -> None:
+        """A garment's neckband: its triangles take the collar's membrane stiffness, if it has one.
+
+        Only the stretch and area stiffness change (Newton's per-triangle ``tri_ke``, ``tri_ka``);
+        damping stays stiffness-proportional, and mass, bending and contact are the body's.
+        """
+        stiffness = getattr(self.cfg.cloth, "collar_stretch_n_m", None)
+        collar = getattr(self.mesh, "collar_faces", None)
+        if stiffness is None or collar is None:
+            return
+        rows = builder.tri_materials
+        if len(rows) - first_tri != len(collar):
+            raise SimulationError(
+                f"the garment has {len(collar)} triangles but Newton kept {len(rows) - first_tri} "
+                "(degenerate ones dropped), so its neckband cannot be marked; use another "
+                "resolution preset"
+            )
+        for f in np.flatnonzero(collar):
+            _, _, kd, drag, lift = rows[first_tri + f]
+            rows[first_tri + f] = (stiffness, stiffness, kd, drag, lift)
 
     def _add_springs(self, builder, mat) -> None:
         """The mesh's springs, if it has any (anisotropic textiles), at their flat rest lengths.

@@ -66,6 +66,9 @@ class RunCfg:
     tshirt_measures: tuple[float, ...] | None = None
     """Task 3 with ``object_name="custom"``: the T-shirt's measures A, B, C, D [m], and
     optionally its measured neck-ring length L_n [m] (the heads are then made from it)."""
+    collar_stretch_n_m: float | None = None
+    """Task 3: the T-shirt's neckband stiffness (:attr:`~clothlab.cloth.tshirt.TShirtCfg.
+    collar_stretch_n_m`, a rib-knit collar softer than the body); None: body fabric [N/m]."""
     snapshot_every_s: float = 0.0
     """Time between the cloth snapshots each trial's recording stores besides those at the
     phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
@@ -86,6 +89,11 @@ class RunCfg:
                 self, "tshirt_measures", tuple(float(m) for m in self.tshirt_measures)
             )
         resolve_cloth(self.object_name, self.tshirt_measures)
+        if self.collar_stretch_n_m is not None:
+            if self.task != "dressing":
+                raise ConfigError("a collar stiffness is for the dressing task's T-shirt")
+            object.__setattr__(self, "collar_stretch_n_m", float(self.collar_stretch_n_m))
+            run_cloth(self)  # validates the stiffness
         get_resolution(self.preset)
         strategy = get_strategy(self.strategy)
         if self.task not in strategy.supports:
@@ -128,13 +136,22 @@ def _cloth_pose(world) -> tuple[np.ndarray, float]:
     return q.mean(axis=0), float(np.arctan2(axis[1], axis[0]))
 
 
+def run_cloth(cfg: RunCfg):
+    """The cloth object of a run: the registered one, with the run's collar (Task 3) if given."""
+    from clothlab.cloth.catalog import resolve_cloth
+
+    obj = resolve_cloth(cfg.object_name, cfg.tshirt_measures)
+    if cfg.collar_stretch_n_m is None:
+        return obj
+    return dataclasses.replace(obj, collar_stretch_n_m=cfg.collar_stretch_n_m)
+
+
 def trial_scene(cfg: RunCfg, team: str):
     """The scene a trial of ``cfg`` runs in: the task's cloth, table and (Task 3) head."""
-    from clothlab.cloth.catalog import resolve_cloth
     from clothlab.cloth.resolution import get_resolution
     from clothlab.platform.scene import SceneCfg, SolverCfg
 
-    obj = resolve_cloth(cfg.object_name, cfg.tshirt_measures)
+    obj = run_cloth(cfg)
     extra = {}
     if cfg.head is not None:
         from clothlab.cloth.catalog import head_neck_length_m
