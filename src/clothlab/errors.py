@@ -40,6 +40,10 @@ class SimulationError(ClothlabError, RuntimeError):
     """The simulation reached a state it cannot continue from (see the watchdog)."""
 
 
+class UnreachableError(ClothlabError):
+    """A planned pose is out of a robot's reach (the IK report is in the message)."""
+
+
 class RecordingError(ClothlabError, OSError):
     """A recording file is missing, unreadable or of an unknown format version."""
 

@@ -125,6 +125,38 @@ def test_a_restart_backs_straight_up_before_moving_sideways():
     assert s._commanded[0][2] == pytest.approx(1.0)
 
 
+def test_a_restart_the_arms_cannot_finish_rising_goes_on_from_well_above_the_head_only():
+    from types import SimpleNamespace
+
+    from clothlab.errors import UnreachableError
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    def move(poses):  # the arms reach up to z = 0.95 only
+        if poses["left"].position_m[2] > 0.95 + 1e-9:
+            raise UnreachableError("keyframe unreachable for right")
+        moves.append(poses)
+
+    moves, events = [], []
+    trial = SimpleNamespace(
+        episode=SimpleNamespace(move=move, event=lambda kind, **d: events.append((kind, d)))
+    )
+    s = StrategyDressing()
+    s._sideways_clear_z = 0.92
+    s._go(trial, (0.0, -0.04, 0.89), 0.08, 0.0)
+    moves.clear()
+    s._retreat(trial, hover=1.0)  # up to 0.95, then on from there
+    assert [m["left"].position_m[2] for m in moves] == pytest.approx([0.91, 0.93, 0.95])
+    assert events and events[0][0] == "retreat_stopped"
+    assert events[0][1]["z_m"] == pytest.approx(0.95)
+    assert s._commanded[0][2] == pytest.approx(0.95)
+    s._sideways_clear_z = 0.97  # stuck lower than that: the error stands
+    with pytest.raises(UnreachableError):
+        s._retreat(trial, hover=1.0)
+    s._sideways_clear_z = None  # and without a head known
+    with pytest.raises(UnreachableError):
+        s._retreat(trial, hover=1.0)
+
+
 def test_the_descent_keeps_the_centred_position_not_the_heads():
     from types import SimpleNamespace
 

@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from clothlab.errors import ClothlabError, ConfigError
+from clothlab.errors import ClothlabError, ConfigError, UnreachableError
 from clothlab.robots.ik import IKSolver, Pose
 from clothlab.robots.mjcf import TeamModel
 from clothlab.robots.trajectory import JointTrajectory, TrajectoryCfg, plan_trajectory, synchronize
@@ -76,11 +76,11 @@ class TeamMotion:
         """Plan a synchronised motion of the targeted members to ``targets``; returns its duration.
 
         Raises:
-            ClothlabError: A target is unreachable (the IK report is in the message).
+            UnreachableError: A target is unreachable (the IK report is in the message).
         """
         result = self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases})
         if not result.converged:
-            raise ClothlabError(
+            raise UnreachableError(
                 f"keyframe unreachable for {', '.join(result.unreachable) or 'the team'}: "
                 f"position errors {result.position_error_m}, stop reason {result.stop_reason}"
             )
@@ -108,7 +108,7 @@ class TeamMotion:
 
         Raises:
             ConfigError: Paths of different lengths, or an empty path.
-            ClothlabError: A waypoint is unreachable (which one, and the IK report).
+            UnreachableError: A waypoint is unreachable (which one, and the IK report).
         """
         lengths = {len(p) for p in paths.values()}
         if len(lengths) != 1 or 0 in lengths:
@@ -119,7 +119,7 @@ class TeamMotion:
             result = self.ik.solve({p: path[k] for p, path in paths.items()}, q0=q, frozen=frozen)
             if not result.converged:
                 who = ", ".join(result.unreachable) or "the team"
-                raise ClothlabError(
+                raise UnreachableError(
                     f"path waypoint {k} unreachable for {who}: "
                     f"position errors {result.position_error_m}, "
                     f"stop reason {result.stop_reason}"

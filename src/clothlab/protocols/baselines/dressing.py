@@ -50,7 +50,7 @@ from typing import ClassVar
 import numpy as np
 
 from clothlab.cloth.start import get_start
-from clothlab.errors import ClothlabError, ConfigError
+from clothlab.errors import ClothlabError, ConfigError, UnreachableError
 from clothlab.protocols.setup import TrialSetupCfg
 from clothlab.protocols.strategy import Strategy, TrialRun
 from clothlab.robots.ik import Pose
@@ -174,6 +174,11 @@ class StrategyDressing(Strategy):
     """The last formation sent (centre, opening, yaw); ``run`` resets it per trial."""
     retreat_step_m = 0.02
     """A restart first backs the team straight up in steps of this [m]."""
+    sideways_clear_m = 0.10
+    """A restart whose rise the arms cannot finish (off the head's axis, near their reach) goes
+    to the pre-position from where it stopped, if the hands are this far above the crown [m]."""
+    _sideways_clear_z: float | None = None
+    """The height above which that is allowed; ``run`` sets it per trial [m]."""
     release_wait_s = 1.5
     """After letting go, the shirt falls this long before MAN ends [s]."""
     release_lift_m = 0.10
@@ -243,6 +248,7 @@ class StrategyDressing(Strategy):
             if self.steer_by == "ring_oracle":
                 trial.episode.event("privileged_state", steer_by=self.steer_by)
             hover = self._hover_height(head, shirt, table_z)
+            self._sideways_clear_z = head.planes(table_z)["crown"] + self.sideways_clear_m
             for attempt in range(self.attempts):
                 trial.episode.event("dressing_attempt", attempt=attempt + 1)
                 if self._attempt(trial, head, table_z, hover, rng):
@@ -282,10 +288,19 @@ class StrategyDressing(Strategy):
         if self._commanded is None:
             return
         centre, opening, yaw = self._commanded
-        centre = centre.copy()
         while centre[2] < hover - 1e-6:
-            centre[2] = min(centre[2] + self.retreat_step_m, hover)
-            self._go(trial, centre, opening, yaw)
+            up = centre.copy()
+            up[2] = min(centre[2] + self.retreat_step_m, hover)
+            try:
+                self._go(trial, up, opening, yaw)
+            except UnreachableError as error:
+                # Off the head's axis the arms may not reach the hover's height. Well above the
+                # crown the pre-position's sideways move is clear of the head: go from here.
+                if self._sideways_clear_z is None or centre[2] < self._sideways_clear_z:
+                    raise
+                trial.episode.event("retreat_stopped", z_m=float(centre[2]), error=str(error))
+                return
+            centre = up
 
     def _forces(self, trial: TrialRun, obs=None) -> dict[str, np.ndarray]:
         """The estimated end-effector forces, the last ones that were measurements.
