@@ -168,8 +168,11 @@ def _object(args: argparse.Namespace, spec) -> tuple[str, tuple[float, ...] | No
 
     letters = [getattr(args, k) for k in "ABCD"]
     if spec.name != "dressing":
-        if args.head or args.tshirt or any(v is not None for v in letters) or args.Ln:
-            raise ConfigError("--head, --tshirt, --A…--D and --Ln are for the dressing task")
+        if (args.head or args.tshirt or any(v is not None for v in letters) or args.Ln
+                or args.collar_stretch is not None):  # fmt: skip
+            raise ConfigError(
+                "--head, --tshirt, --A…--D, --Ln and --collar-stretch are for the dressing task"
+            )
         return args.object or spec.objects[0], None
     if args.Ln is not None and any(v is None for v in letters):
         raise ConfigError("--Ln goes with a custom T-shirt (--A --B --C --D)")

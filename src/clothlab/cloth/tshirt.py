@@ -302,11 +302,16 @@ class GarmentMesh(ClothMesh):
         return np.column_stack([self.rest_uv, 0.5 * gap_m * self.layer.astype(float)])
 
 
+def _neckline(cfg: TShirtCfg, drop: float) -> np.ndarray:
+    """The whole neckline of depth ``drop`` (front or back) in material coordinates, densely."""
+    return _half_ellipse(0.5 * cfg.neck_width_m, drop, cfg.length_m, 2048)
+
+
 def _sizing(cfg: TShirtCfg, drop: float, body: float, neck: float) -> SizeFn:
     """Target edge length growing from ``neck`` on a neckline of depth ``drop`` to ``body``."""
     from scipy.spatial import cKDTree
 
-    tree = cKDTree(_half_ellipse(0.5 * cfg.neck_width_m, drop, cfg.length_m, 2048))
+    tree = cKDTree(_neckline(cfg, drop))
     reach = (body - neck) / GRADATION  # farther away the size is ``body`` (query gives inf)
     return lambda x: np.minimum(
         body, neck + GRADATION * tree.query(x, distance_upper_bound=reach * 1.001)[0]
@@ -400,8 +405,8 @@ def tshirt_mesh(cfg: TShirtCfg, body_cell_m: float, neck_cell_m: float) -> Garme
     front = np.arange(len(faces)) < len(faces_f)
     collar = np.zeros(len(faces), dtype=bool)
     for panel, drop in ((front, cfg.front_drop_m), (~front, cfg.back_drop_m)):
-        neckline = _half_ellipse(0.5 * cfg.neck_width_m, drop, cfg.length_m, 2048)
-        collar[panel] = _near_curve(uv[faces[panel]].mean(axis=1), neckline, cfg.collar_band_m)
+        centroids = uv[faces[panel]].mean(axis=1)
+        collar[panel] = _near_curve(centroids, _neckline(cfg, drop), cfg.collar_band_m)
     collar |= np.isin(faces, np.concatenate([front_ring, back_ring])).any(axis=1)
     return GarmentMesh(
         rest_uv=uv,
