@@ -70,9 +70,11 @@ def main() -> None:
                     help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
     ap.add_argument("--centre-range", type=float, default=None,
                     help="StrategyDressing.centre_range_m (default 0.03)")  # fmt: skip
-    ap.add_argument("--steer", choices=("free_area", "ring_oracle"), default=None,
-                    help="StrategyDressing.steer_by (default free_area; ring_oracle steers by "
-                    "the simulated neck ring: privileged, a diagnosis)")  # fmt: skip
+    ap.add_argument("--steer", choices=("free_area", "ring_oracle", "cloth_centroid"),
+                    default=None,
+                    help="StrategyDressing.steer_by (default free_area; cloth_centroid steers "
+                    "by the cloth seen on the head; ring_oracle by the simulated neck ring: "
+                    "privileged, a diagnosis)")  # fmt: skip
     ap.add_argument("--sweep-after-pull", action="store_true",
                     help="StrategyDressing.sweep_after_pull: the sweep at the pull's depth, "
                     "after it")  # fmt: skip

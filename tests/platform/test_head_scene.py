@@ -13,6 +13,7 @@ from clothlab.platform.head_scene import (
     head_contacts,
     head_distance,
     hidden_faces,
+    top_view_with_head,
 )
 
 TABLE_Z = 0.73
@@ -59,6 +60,34 @@ def test_cloth_under_the_head_is_hidden_from_the_top_camera():
     assert hidden_faces(place, TABLE_Z, above, tri).tolist() == [False]
     assert hidden_faces(place, TABLE_Z, beside, tri).tolist() == [False]
     assert np.argmax(HEAD_BGR) != 0  # not blue-dominant: the cloth's segmentation ignores it
+
+
+def test_the_camera_sees_the_head_where_no_cloth_lies_on_it():
+    """A sheet over one half of the head shows there; one under the crown is hidden by it."""
+    from clothlab.platform.table import TableCfg
+    from clothlab.protocols.baselines.vision import cloth_mask, head_mask
+
+    place, table = HeadPlacementCfg(HeadCfg("sh", 0.4)), TableCfg(height_m=TABLE_Z)
+    o, crown, r = place.frame(TABLE_Z), place.planes(TABLE_Z)["crown"], place.head.radius_m
+
+    def square(x0, x1, z):  # two triangles spanning x0..x1, ±2r in y, at height z
+        p = np.array([[x0, -2 * r, z], [x1, -2 * r, z], [x1, 2 * r, z], [x0, 2 * r, z]])
+        return p + np.array([o[0], o[1], 0.0]), np.array([[0, 1, 2], [0, 2, 3]])
+
+    def pixels(pos, tri):
+        image, view = top_view_with_head(pos, tri, table, place)
+        mpp, (x0, y0) = view.metres_per_pixel, view.origin_xy
+        col = lambda x: int((o[0] + x - x0) / mpp)  # noqa: E731
+        row = int((y0 - o[1]) / mpp)
+        return image, [(cloth_mask(image)[row, col(x)], head_mask(image)[row, col(x)])
+                       for x in (-0.5 * r, 0.5 * r)]  # fmt: skip
+
+    _, (left, right) = pixels(*square(-2 * r, 0.0, crown + 0.01))  # on top of the left half
+    assert left == (True, False) and right == (False, True)
+    _, (left, right) = pixels(*square(-2 * r, 2 * r, crown - 0.05))  # hanging under it
+    assert left == right == (False, True)
+    plain, _ = top_view_with_head(*square(-2 * r, 2 * r, crown - 0.05), table, None)
+    assert not head_mask(plain).any() and cloth_mask(plain).any()
 
 
 def test_the_head_reads_the_weight_of_cloth_draped_over_it():

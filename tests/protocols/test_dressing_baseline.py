@@ -541,6 +541,100 @@ def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centre
     assert offsets[-1][0] == pytest.approx(0.04)
 
 
+def _head_picture(cloth_band_y, radius=0.05, mpp=0.002):
+    """A top view of the head at the origin with a band of cloth across it (y0 ≤ y < y1)."""
+    from clothlab.platform.head_scene import HEAD_BGR
+    from clothlab.protocols.strategy import Observation
+
+    img = np.full((200, 200, 3), 235, np.uint8)
+    origin = (-0.2, 0.2)
+    rows, cols = np.mgrid[0:200, 0:200]
+    x, y = origin[0] + (cols + 0.5) * mpp, origin[1] - (rows + 0.5) * mpp
+    img[np.hypot(x, y) < 0.10] = (200, 130, 50)  # the shirt round the head
+    disc = np.hypot(x, y) < radius
+    img[disc] = HEAD_BGR
+    if cloth_band_y is not None:
+        y0, y1 = cloth_band_y
+        img[disc & (y >= y0) & (y < y1)] = (200, 130, 50)  # cloth lying on the head
+    return Observation(0.0, img, mpp, origin, {}, {}, {})
+
+
+def test_the_cloth_on_the_head_is_located_in_the_picture():
+    from clothlab.protocols.baselines.vision import head_cloth_centroid
+
+    offset, seen = head_cloth_centroid(_head_picture((-0.03, -0.01)), (0.0, 0.0), 0.05)
+    assert offset[1] == pytest.approx(-0.02, abs=0.002)  # the band's middle
+    assert offset[0] == pytest.approx(0.0, abs=0.002)  # it spans the head in x
+    band = np.sqrt(0.05**2 - 0.02**2) * 0.02 * 2 / (np.pi * 0.05**2)  # ≈ the band's share
+    assert 1.0 - seen == pytest.approx(band, rel=0.1)
+    # moving the head's known position moves the estimate with it
+    shifted, _ = head_cloth_centroid(_head_picture((-0.03, -0.01)), (0.0, -0.004), 0.04)
+    assert shifted[1] == pytest.approx(-0.016, abs=0.002)
+    none, seen = head_cloth_centroid(_head_picture(None), (0.0, 0.0), 0.05)
+    assert none is None and seen == pytest.approx(1.0)
+    covered, seen = head_cloth_centroid(_head_picture((-1.0, 1.0)), (0.0, 0.0), 0.05)
+    assert seen == 0.0 and np.allclose(covered, 0.0, atol=0.002)
+
+
+def _centring_trial(shirt, picture):
+    """A stand-in trial for ``_attempt``: its pictures come from ``picture()``; events kept."""
+    from types import SimpleNamespace
+
+    events = []
+    trial = SimpleNamespace(
+        knowledge=SimpleNamespace(garment=lambda: shirt),
+        observe=picture,
+        episode=SimpleNamespace(event=lambda kind, **d: events.append((kind, d)),
+                                wait=lambda t: None),
+    )  # fmt: skip
+    return trial, events
+
+
+def test_the_cloth_centroid_steering_centres_the_opening_from_the_picture():
+    """Cloth on the head that follows the team 1:1 from 2 cm to −y: the team corrects it.
+
+    The cloth band is the picture of a ring ``cloth_gain`` times farther off than its centroid;
+    while the head is hidden the team goes down without moving sideways.
+    """
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m),
+                            xy_m=(0.0, 0.0))  # fmt: skip
+    s = StrategyDressing()
+    s.steer_by, s.wiggle_m, s.centre_range_m, s.cloth_gain = "cloth_centroid", 0.0, 0.06, 2.0
+    state = {"centre": np.array([0.0, 0.0, 1.0])}
+    first = head.planes(0.73)["crown"] + 0.5 * shirt.front_drop_m  # the first centring step
+
+    def go(trial, centre, opening, yaw):
+        state["centre"] = np.array(centre, float)
+
+    def picture():
+        if state["centre"][2] > first - 0.015:  # the way down and two steps see no head
+            return _head_picture((-1.0, 1.0))
+        ring_y = state["centre"][1] - 0.02
+        c = ring_y / s.cloth_gain
+        return _head_picture((c - 0.01, c + 0.01))
+
+    s._go = go
+    s._retreat = lambda trial, hover: None
+    s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
+    s._too_strong = lambda trial, obs=None: False
+    descended = []
+    s._descend = lambda trial, h, table_z, centre, rng: descended.append(centre.copy()) or True
+    trial, events = _centring_trial(shirt, picture)
+    hover = s._hover_height(head, shirt, 0.73)
+    assert s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))
+    steps = [d for k, d in events if k == "centring"]
+    assert steps[0]["head_seen"] == 0.0 and steps[1]["y_m"] == pytest.approx(0.0)  # no move
+    assert len(descended) == 1
+    np.testing.assert_allclose(descended[0][1], 0.02, atol=0.0101)  # the ring over the axis
+    assert steps[-1]["cloth_offset_m"] is not None and steps[-1]["head_seen"] > 0.5
+
+
 def test_an_unknown_steering_rule_is_refused():
     from types import SimpleNamespace
 

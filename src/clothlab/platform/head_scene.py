@@ -271,3 +271,28 @@ def paint_head(view, placement: HeadPlacementCfg) -> np.ndarray:
     disc = dx * dx + dy * dy < placement.head.radius_m**2
     img[disc & ~view.cloth_mask] = HEAD_BGR
     return img
+
+
+def top_view_with_head(positions, faces, table, placement: HeadPlacementCfg | None):
+    """The top camera's view of a cloth state with the head, as the robots see it.
+
+    The head hides the cloth under it (:func:`hidden_faces`) and is painted where no cloth
+    covers it (:func:`paint_head`); without a head it is the plain top view.
+
+    Args:
+        positions: ``(N, 3)`` world vertex positions [m].
+        faces: ``(F, 3)`` triangles.
+        table: The table (:class:`~clothlab.platform.table.TableCfg`).
+        placement: The head, or None.
+
+    Returns:
+        ``(image, view)``: the BGR picture and the :class:`~clothlab.cloth.measure.topview.TopView`
+        it came from (pixel size, origin, masks).
+    """
+    from clothlab.cloth.measure.topview import render_top_view
+
+    faces = np.asarray(faces)
+    if placement is not None:
+        faces = faces[~hidden_faces(placement, table.height_m, positions, faces)]
+    view = render_top_view(positions, faces, table)
+    return (view.image if placement is None else paint_head(view, placement)), view

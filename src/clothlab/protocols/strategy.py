@@ -184,16 +184,11 @@ class TrialRun:
 
     def observe(self) -> Observation:
         """The robots' perception now."""
-        from clothlab.cloth.measure.topview import render_top_view
+        from clothlab.platform.head_scene import top_view_with_head
 
         w, ep = self.episode.world, self.episode
-        pos, faces, head = w.positions(), w.mesh.faces, w.cfg.head
-        if head is not None:  # the head hides the cloth under it and shows where none covers it
-            from clothlab.platform.head_scene import hidden_faces, paint_head
-
-            faces = faces[~hidden_faces(head, w.cfg.table.height_m, pos, faces)]
-        view = render_top_view(pos, faces, w.cfg.table)
-        image = view.image if head is None else paint_head(view, head)
+        # the head hides the cloth under it and shows where none covers it
+        image, view = top_view_with_head(w.positions(), w.mesh.faces, w.cfg.table, w.cfg.head)
         last = ep.last_sample or {}
         return Observation(
             time_s=w.time_s,

@@ -84,10 +84,12 @@ def centring_move(left: float, right: float, gain_m: float) -> float:
     return gain_m * (left - right)
 
 
-STEER_BY = ("free_area", "ring_oracle")
+STEER_BY = ("free_area", "ring_oracle", "cloth_centroid")
 """How the centring finds the opening: ``free_area`` (the top view's free halves of the head,
-the baseline) or ``ring_oracle`` (the simulated neck ring's centroid: privileged state, for
-diagnosing the motion, not for score sheets)."""
+the baseline), ``ring_oracle`` (the simulated neck ring's centroid: privileged state, for
+diagnosing the motion, not for score sheets) or ``cloth_centroid`` (the top view's cloth lying
+on the head, whose centroid follows the ring's: :func:`~clothlab.protocols.baselines.vision.
+head_cloth_centroid`)."""
 
 
 def ring_offset(positions: np.ndarray, neck_ring, axis_xy) -> np.ndarray:
@@ -153,15 +155,27 @@ class StrategyDressing(Strategy):
     """One of :data:`STEER_BY`. ``ring_oracle`` moves the team in y by ``oracle_gain`` times the
     neck ring's offset from the head's axis across the formation each step (within
     ``centre_range_m``) and goes down once that offset is within ``oracle_tolerance_m``; the
-    free-area rule is then unused. Like the free-area rule it leaves x alone: along the
-    formation the hands hold the ring's ends, beside the head on either side, and the ring's
-    centroid there shows the arcs' shape, not a misplaced opening; moving the team after it
-    brings one hand to the head, and the descent then cannot get below the cut (measured: an
-    x correction of 1.2 cm kept the hands of a centred team 4 cm above it)."""
+    free-area rule is then unused. ``cloth_centroid`` does the same with the offset estimated
+    from the top view (``cloth_gain`` times the centroid of the cloth seen on the head). Like
+    the free-area rule both leave x alone: along the formation the hands hold the ring's ends,
+    beside the head on either side, and the ring's centroid there shows the arcs' shape, not a
+    misplaced opening; moving the team after it brings one hand to the head, and the descent
+    then cannot get below the cut (measured: an x correction of 1.2 cm kept the hands of a
+    centred team 4 cm above it)."""
     oracle_gain = 0.7
-    """``ring_oracle``: share of the ring's offset corrected per step [-] ..."""
+    """``ring_oracle``, ``cloth_centroid``: share of the ring's (estimated) offset corrected per
+    step [-] ..."""
     oracle_tolerance_m = 0.01
     """... and the offset across the formation at which the opening counts as found [m]."""
+    cloth_gain = 1.9
+    """``cloth_centroid``: the ring's offset across the formation per metre of the offset of the
+    cloth's centroid on the head [-]. Fitted on the coarse [sh] pg2 recordings of 2026-12-22
+    to 24 (288 distinct snapshots of the centring, at least a tenth of the head seen, the ring
+    on the crown; correlation 0.79, residual 1.2 cm; ``benchmarks/dressing_view_vs_ring.py``,
+    docs/dressing.md) ..."""
+    cloth_seen_min = 0.10
+    """... and the fraction of the head's circle that must be seen for the estimate to count;
+    below it the step goes down without a correction [-]."""
     dressing_steps = 14
     """Most dressing steps of one attempt (its time limit) [-]."""
     attempts = 3
@@ -365,25 +379,23 @@ class StrategyDressing(Strategy):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
             left, right = self._free_halves(obs, head, yaw)
-            oracle = self.steer_by == "ring_oracle"
-            offset = self._ring_offset(trial, head) if oracle else None
+            guided = self.steer_by != "free_area"
+            offset, seen = self._opening_offset(trial, obs, head) if guided else (None, {})
             trial.episode.event(
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
-                y_m=float(centre[1]), z_m=float(centre[2]),
-                **({"ring_offset_m": [float(v) for v in offset]} if oracle else {}),
+                y_m=float(centre[1]), z_m=float(centre[2]), **seen,
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
-            ready = (
-                abs(float(offset[1])) <= self.oracle_tolerance_m
-                if oracle
-                else self.opening_ready(left, right)
-            )
+            if guided:
+                ready = offset is not None and abs(offset) <= self.oracle_tolerance_m
+            else:
+                ready = self.opening_ready(left, right)
             if ready:
                 trial.episode.event("opening_found", free=[left, right], z_m=float(centre[2]))
                 break
             wiggle = rng.normal(0.0, self.wiggle_m, 2)
             reach = self.centre_range_m
-            if oracle:
-                move = -self.oracle_gain * offset[1]
+            if guided:  # no estimate (the head hidden): down without a correction
+                move = 0.0 if offset is None else -self.oracle_gain * offset
             else:
                 move = centring_move(left, right, self.centre_gain_m)
             centre[1] = np.clip(centre[1] + move + wiggle[0], hy - reach, hy + reach)
@@ -537,6 +549,25 @@ class StrategyDressing(Strategy):
         from clothlab.protocols.baselines.vision import head_free_halves
 
         return head_free_halves(obs, head.xy_m, head.head.radius_m, yaw + np.pi / 2)
+
+    def _opening_offset(self, trial: TrialRun, obs, head) -> tuple[float | None, dict]:
+        """The opening's offset from the head's axis across the formation (world y) [m].
+
+        By ``steer_by``: the simulated ring (``ring_oracle``) or the top view's cloth on the
+        head (``cloth_centroid``; None where less than ``cloth_seen_min`` of the head is seen
+        or no cloth lies on it). Also what the centring event records of it.
+        """
+        if self.steer_by == "ring_oracle":
+            ring = self._ring_offset(trial, head)
+            return float(ring[1]), {"ring_offset_m": [float(v) for v in ring]}
+        from clothlab.protocols.baselines.vision import head_cloth_centroid
+
+        cloth, seen = head_cloth_centroid(obs, head.xy_m, head.head.radius_m)
+        at = None if cloth is None else [float(v) for v in cloth]
+        detail = {"head_seen": seen, "cloth_offset_m": at}
+        if cloth is None or seen < self.cloth_seen_min:
+            return None, detail
+        return self.cloth_gain * float(cloth[1]), detail
 
     def _ring_offset(self, trial: TrialRun, head) -> np.ndarray:
         """``ring_oracle``: the simulated neck ring's centroid minus the head's axis, x, y [m]."""

@@ -114,3 +114,39 @@ def head_rim_cloth_halves(obs, centre_xy, radius_m: float, yaw: float,
     """
     return _half_fractions(obs, cloth_mask(obs.top_view), centre_xy, radius_m,
                            radius_m + width_m, yaw)  # fmt: skip
+
+
+def head_cloth_centroid(obs, centre_xy, radius_m: float) -> tuple[np.ndarray | None, float]:
+    """Where the cloth lying on the head is, seen from above, and how much of the head is seen.
+
+    Inside the head's circle (known position and size) the top view shows the head where no
+    cloth covers it, and cloth only where it lies on the head (the head hides what hangs below
+    its top surface). On a shirt caught on the crown that cloth is the collar and the panels'
+    edges beside it, and it lies on the side the neck ring is off the axis: the ring's offset
+    is about twice its centroid's (measured on recorded dressing trials:
+    ``benchmarks/dressing_view_vs_ring.py``, docs/dressing.md).
+
+    Args:
+        obs: An :class:`~clothlab.protocols.strategy.Observation`.
+        centre_xy: The head's axis, world x, y [m].
+        radius_m: The head's radius [m].
+
+    Returns:
+        ``(offset, seen)``: the cloth pixels' centroid minus ``centre_xy``, world x, y [m]
+        (None where no cloth lies on the head), and the fraction of the circle that sees the
+        head.
+    """
+    mask, mpp = obs.top_view, obs.top_view_mpp
+    h, w = mask.shape[:2]
+    x0, y0 = obs.top_view_origin_m
+    xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
+    ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
+    disc = xs[None, :] ** 2 + ys[:, None] ** 2 < radius_m**2
+    n = int(disc.sum())
+    if not n:
+        return None, 0.0
+    seen = float((head_mask(obs.top_view) & disc).sum() / n)
+    rows, cols = np.nonzero(cloth_mask(obs.top_view) & disc)
+    if not rows.size:
+        return None, seen
+    return np.array([xs[cols].mean(), ys[rows].mean()]), seen
