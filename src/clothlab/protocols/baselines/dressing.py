@@ -380,10 +380,10 @@ class StrategyDressing(Strategy):
                 return False
             left, right = self._free_halves(obs, head, yaw)
             guided = self.steer_by != "free_area"
-            offset, seen = self._opening_offset(trial, obs, head) if guided else (None, {})
+            offset, record = self._opening_offset(trial, obs, head) if guided else (None, {})
             trial.episode.event(
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
-                y_m=float(centre[1]), z_m=float(centre[2]), **seen,
+                y_m=float(centre[1]), z_m=float(centre[2]), **record,
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
             if guided:
                 ready = offset is not None and abs(offset) <= self.oracle_tolerance_m
