@@ -26,7 +26,6 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("recording", type=Path, help="a dressing trial's recording.h5")
     a = ap.parse_args()
-    from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
     from clothlab.platform.recording import read_recording
     from clothlab.protocols.baselines.dressing import ring_offset
@@ -40,8 +39,7 @@ def main() -> None:
     times, snaps = rec.snapshots_time_s, rec.snapshots_positions
     if times is None or len(times) < 3:
         ap.error("the recording holds no periodic snapshots: rerun with --snapshot-every S")
-    h = dict(rec.meta["head"])
-    place = HeadPlacementCfg(**{**h, "head": HeadCfg(**h["head"]), "xy_m": tuple(h["xy_m"])})
+    place = HeadPlacementCfg.from_dict(rec.meta["head"])
     planes = place.planes(rec.meta["table"]["height_m"])
     ring_idx = np.asarray(rec.meta["neck_ring"], dtype=int)
     events = [e for e in rec.events if e.kind in _EVENTS]

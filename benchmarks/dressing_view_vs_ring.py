@@ -35,13 +35,10 @@ WINDOW_S = 0.3
 
 
 def _placement(rec):
-    from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
     from clothlab.platform.table import TableCfg
 
-    h = dict(rec.meta["head"])
-    place = HeadPlacementCfg(**{**h, "head": HeadCfg(**h["head"]), "xy_m": tuple(h["xy_m"])})
-    return place, TableCfg(**rec.meta["table"])
+    return HeadPlacementCfg.from_dict(rec.meta["head"]), TableCfg(**rec.meta["table"])
 
 
 def _observation(pos, faces, table, place):
@@ -52,8 +49,9 @@ def _observation(pos, faces, table, place):
     return Observation(0.0, image, view.metres_per_pixel, view.origin_xy, {}, {}, {})
 
 
-def frames(path: Path, seen_states: set):
-    """Per centring snapshot: time, ring y offset, cloth centroid y, head seen, free difference.
+def frames(path: Path, seen_states: set) -> tuple[list[tuple], float]:
+    """Per centring snapshot: time, ring y offset, cloth centroid y, head seen, free difference;
+    and the head's radius [m].
 
     A snapshot whose state is in ``seen_states`` (the same trial rerun with other late steps
     shares its first seconds) is skipped; new ones are added to it.
@@ -83,7 +81,7 @@ def frames(path: Path, seen_states: set):
         truth = ring_offset(pos, ring, place.xy_m)[1]
         out.append((float(t), float(truth), np.nan if cloth is None else float(cloth[1]),
                     seen, low - high))  # fmt: skip
-    return out
+    return out, place.head.radius_m
 
 
 def fit(rows: np.ndarray, column: int, gain: float | None = None) -> dict:
@@ -163,21 +161,21 @@ def main() -> None:
     ap.add_argument("--from", dest="t0", type=float, default=0.0, help="montage start [s]")
     ap.add_argument("--to", dest="t1", type=float, default=1e9, help="montage end [s]")
     a = ap.parse_args()
-    from clothlab.platform.recording import read_recording
-
+    if not 0.0 <= a.seen <= 1.0:
+        ap.error(f"--seen is a fraction between 0 and 1, got {a.seen}")
     for p in a.recordings:
         if not p.is_file():
             ap.error(f"{p} does not exist")
-    rows, per, states = [], {}, set()
+    rows, per, states, radius = [], {}, set(), []
     for p in a.recordings:
-        got = frames(p, states)
+        got, r = frames(p, states)
+        radius.append(r)
         per[str(p)] = len(got)
         rows += got
         print(f"{p}: {len(got)} centring snapshots")
     if not rows:
         ap.error("no snapshots near centring steps: record with --snapshot-every S")
     arr = np.array(rows, dtype=float)
-    radius = {_placement(read_recording(p))[0].head.radius_m for p in a.recordings}
     use = arr[(arr[:, 3] >= a.seen) & (np.abs(arr[:, 1]) <= min(radius))]
     fits = {"cloth_centroid_y": fit(use, 2, a.gain), "free_difference": fit(use, 4)}
     print(f"{len(use)} of {len(arr)} frames with at least {a.seen:.0%} of the head seen and "

@@ -58,6 +58,12 @@ class HeadPlacementCfg:
         if 2 * self.podium_half_size_m >= self.head.diameter_m:
             raise ConfigError("the podium must be narrower than the head (protocol)")
 
+    @classmethod
+    def from_dict(cls, d: dict) -> HeadPlacementCfg:
+        """The placement a recording's metadata holds (``dataclasses.asdict`` of one)."""
+        d = dict(d)
+        return cls(**{**d, "head": HeadCfg(**d["head"]), "xy_m": tuple(d["xy_m"])})
+
     @property
     def podium_height_m(self) -> float:
         """Height of the podium between the table top and the stand's base [m]."""

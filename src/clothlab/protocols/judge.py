@@ -180,12 +180,10 @@ def _head_force(rec, t0: float, t1: float) -> dict[str, float | None]:
 
 def _dressed(pos, meta) -> tuple[bool, str]:
     """Task 3: the head through the neck ring and the shirt below the head's top part."""
-    from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
     from clothlab.protocols.dressed import dressing_state
 
-    h = dict(meta["head"])
-    place = HeadPlacementCfg(**{**h, "head": HeadCfg(**h["head"]), "xy_m": tuple(h["xy_m"])})
+    place = HeadPlacementCfg.from_dict(meta["head"])
     cut = place.planes(meta["table"]["height_m"])["cut"]
     state = dressing_state(pos, meta["neck_ring"], place.xy_m, cut)
     return state.dressed, state.note()

@@ -373,13 +373,13 @@ class StrategyDressing(Strategy):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
         floor = self._lowest(head, table_z, (hx, hy), wide)
+        guided = self.steer_by != "free_area"  # steered by an estimate of the ring's offset
         for _ in range(self.dressing_steps):  # 3. centre the opening on the head
             obs = trial.observe()  # one picture and one force reading per step
             if self._too_strong(trial, obs):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
             left, right = self._free_halves(obs, head, yaw)
-            guided = self.steer_by != "free_area"
             offset, record = self._opening_offset(trial, obs, head) if guided else (None, {})
             trial.episode.event(
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),

@@ -74,13 +74,18 @@ def head_mask(image: np.ndarray, tolerance: int = 40) -> np.ndarray:
     return diff <= tolerance
 
 
-def _half_fractions(obs, mask, centre_xy, r_in: float, r_out: float, yaw: float):
-    """Fraction of ``mask`` pixels in each half of the ring ``r_in <= r < r_out`` (see below)."""
-    h, w = mask.shape
-    mpp = obs.top_view_mpp
-    x0, y0 = obs.top_view_origin_m
+def _pixel_offsets(obs, centre_xy) -> tuple[np.ndarray, np.ndarray]:
+    """World x of every pixel column and y of every row, minus ``centre_xy`` [m]."""
+    h, w = obs.top_view.shape[:2]
+    mpp, (x0, y0) = obs.top_view_mpp, obs.top_view_origin_m
     xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
     ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
+    return xs, ys
+
+
+def _half_fractions(obs, mask, centre_xy, r_in: float, r_out: float, yaw: float):
+    """Fraction of ``mask`` pixels in each half of the ring ``r_in <= r < r_out`` (see below)."""
+    xs, ys = _pixel_offsets(obs, centre_xy)
     r2 = xs[None, :] ** 2 + ys[:, None] ** 2
     ring = (r2 >= r_in**2) & (r2 < r_out**2)
     side = np.cos(yaw) * xs[None, :] + np.sin(yaw) * ys[:, None]
@@ -136,11 +141,7 @@ def head_cloth_centroid(obs, centre_xy, radius_m: float) -> tuple[np.ndarray | N
         (None where no cloth lies on the head), and the fraction of the circle that sees the
         head.
     """
-    mask, mpp = obs.top_view, obs.top_view_mpp
-    h, w = mask.shape[:2]
-    x0, y0 = obs.top_view_origin_m
-    xs = x0 + (np.arange(w) + 0.5) * mpp - centre_xy[0]
-    ys = y0 - (np.arange(h) + 0.5) * mpp - centre_xy[1]
+    xs, ys = _pixel_offsets(obs, centre_xy)
     disc = xs[None, :] ** 2 + ys[:, None] ** 2 < radius_m**2
     n = int(disc.sum())
     if not n:
