@@ -7,7 +7,10 @@ the centring by the simulated neck ring (privileged state) and, where ``--lift``
 ``StrategyDressing.release_lift_m`` to it, ``--jersey-stretch`` to give the shirt a softer
 (or stiffer) knit, ``--collar-stretch`` to give it a rib-knit neckband, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
-a trial is deterministic, so everything before the descent repeats the original trial.
+a trial is deterministic, so everything before the descent repeats the original trial. The
+floor steps come from the command line only: left out, each is off here (the baseline has had
+them on since 2026-12-24: ``--sweep 0.05 --pull 0.05 --sweep-after-pull --twist 0.25
+--centre-range 0.05``).
 
 Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 [--pull 0.05]
 --out DIR``.
@@ -64,8 +67,8 @@ def main() -> None:
     ap.add_argument("--snapshot-every", type=float, default=0.0, metavar="S",
                     help="store the cloth's vertices every S s of simulated time")  # fmt: skip
     ap.add_argument("--table-drop", type=float, default=0.0, metavar="M",
-                    help="the table top M lower, the head's podium M taller (the head and the "
-                    "robots' bases where they were: on pedestals M tall)")  # fmt: skip
+                    help="the table top M lower than the layout's, the head's podium M taller "
+                    "(the head and the robots' bases where they were)")  # fmt: skip
     ap.add_argument("--balance", type=float, default=None,
                     help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
     ap.add_argument("--centre-range", type=float, default=None,
@@ -84,8 +87,11 @@ def main() -> None:
                     help="the cotton-jersey material's stretch and area stiffness (default "
                     "1500 N/m): a softer or stiffer shirt, collar included")  # fmt: skip
     ap.add_argument("--collar-stretch", type=float, default=None, metavar="N_PER_M",
-                    help="RunCfg.collar_stretch_n_m: a neckband of this stiffness (default: "
-                    "body fabric)")  # fmt: skip
+                    help="RunCfg.collar_stretch_n_m: a neckband of this stiffness, 0 for none "
+                    "(default: the run's; a run from before 2026-12-24 had none)")  # fmt: skip
+    ap.add_argument("--layout", default=None,
+                    help="RunCfg.layout, pedestals or table (default: the run's; a run from "
+                    "before 2026-12-24 was made on the table layout)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -117,7 +123,13 @@ def main() -> None:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
-    config["collar_stretch_n_m"] = a.collar_stretch
+    if "layout" not in config:  # written before Task 3's layouts: what its keys meant then
+        config["layout"] = "table"
+        config["collar_stretch_n_m"] = config.get("collar_stretch_n_m") or 0.0
+    if a.collar_stretch is not None:
+        config["collar_stretch_n_m"] = a.collar_stretch
+    if a.layout is not None:
+        config["layout"] = a.layout
     if a.centre_range is not None:
         StrategyDressing.centre_range_m = a.centre_range
     if a.balance is not None:

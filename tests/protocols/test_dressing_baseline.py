@@ -8,6 +8,17 @@ import numpy as np
 import pytest
 
 
+def _without_floor_steps():
+    """The baseline with its floor pull, sweep and twist off (on by default since 2026-12-24),
+    for the tests of the steps before them and of one floor step alone."""
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    s.floor_pull_m = s.floor_sweep_m = s.floor_twist_rad = 0.0
+    s.sweep_after_pull = False
+    return s
+
+
 def test_the_hand_geometry_the_baseline_plans_with_is_the_models():
     from clothlab.protocols.baselines.dressing import (
         HAND_CAPSULE_OFFSET_M,
@@ -160,9 +171,7 @@ def test_a_restart_the_arms_cannot_finish_rising_goes_on_from_well_above_the_hea
 def test_the_descent_keeps_the_centred_position_not_the_heads():
     from types import SimpleNamespace
 
-    from clothlab.protocols.baselines.dressing import StrategyDressing
-
-    s = StrategyDressing()
+    s = _without_floor_steps()
     s.wiggle_m = 0.0
     centres = []
     s._go = lambda trial, centre, opening, yaw: centres.append(np.array(centre, dtype=float))
@@ -208,11 +217,10 @@ def test_the_floor_sweep_steps_to_each_side_and_back_at_the_floor_clear_of_the_h
     from clothlab.cloth.tshirt import get_tshirt
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
-    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
-    s = StrategyDressing()
+    s = _without_floor_steps()
     s.wiggle_m, s.floor_sweep_m = 0.0, sweep
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
@@ -253,11 +261,10 @@ def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the
     from clothlab.cloth.tshirt import get_tshirt
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
-    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size=size, neck_length_m=shirt.neck_length_m))
-    s = StrategyDressing()
+    s = _without_floor_steps()
     s.wiggle_m, s.floor_pull_m = 0.0, 0.05
     goes, events = [], []
     s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
@@ -297,11 +304,10 @@ def test_the_sweep_after_the_pull_runs_at_the_pull_depth_with_the_opened_formati
     from clothlab.cloth.tshirt import get_tshirt
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
-    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
-    s = StrategyDressing()
+    s = _without_floor_steps()
     s.wiggle_m, s.floor_pull_m, s.floor_sweep_m, s.sweep_after_pull = 0.0, 0.05, 0.04, True
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
@@ -336,11 +342,10 @@ def test_the_twist_turns_the_formation_both_ways_and_back_at_the_lowest_point(pu
     from clothlab.cloth.tshirt import get_tshirt
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg
-    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m))
-    s = StrategyDressing()
+    s = _without_floor_steps()
     s.wiggle_m, s.floor_pull_m, s.floor_twist_rad = 0.0, pull, 0.12
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre), opening, yaw))

@@ -46,19 +46,26 @@ def test_the_offsets_span_the_neck_width_and_other_starts_are_refused():
         neck_points_offsets(SHIRT, "cr")
 
 
-@pytest.fixture(scope="module")
-def motion():
-    """The dressing team's IK with the big head's obstacles (the larger of the two)."""
+@pytest.fixture(scope="module", params=["pedestals", "table"])
+def motion(request):
+    """The dressing team's IK in a layout, with the big head's obstacles (the larger of the two)
+    and the layout's table and pedestals; ``motion.table_z`` is the layout's table top."""
     from clothlab.platform.head import HeadCfg
     from clothlab.platform.head_scene import HeadPlacementCfg, head_obstacles
+    from clothlab.protocols.dressing_layout import get_dressing_layout
+    from clothlab.protocols.setup import _on_scene_table
     from clothlab.robots.ik import IKSolver
     from clothlab.robots.mjcf import build_team_model, get_team
     from clothlab.robots.motion import TeamMotion
 
-    head = HeadPlacementCfg(HeadCfg("bh", 0.40))
-    team = get_team("panda-pair-dressing")
-    model = build_team_model(team.with_obstacles(*head_obstacles(head, TABLE.height_m)))
-    return TeamMotion(model, IKSolver(model))
+    layout = get_dressing_layout(request.param)
+    z = layout.table_height_m
+    head = HeadPlacementCfg(HeadCfg("bh", 0.40), crown_height_m=layout.crown_height_m)
+    team = _on_scene_table(get_team("panda-pair-dressing"), z)
+    model = build_team_model(team.with_obstacles(*head_obstacles(head, z)))
+    motion = TeamMotion(model, IKSolver(model))
+    motion.table_z = z
+    return motion
 
 
 def _chain(motion, targets, q):
@@ -81,13 +88,14 @@ def test_gr1_pinch_and_carry_are_in_reach_and_gr2s_blind_pose_beside_the_hold(mo
     from clothlab.robots.motion import grasp_pose
     from clothlab.robots.motion import leaning_down_pose as team_pose
 
-    s, team, z = StrategyDressing(), motion.team, TABLE.height_m
+    s, team, z = StrategyDressing(), motion.team, motion.table_z
+    table = TableCfg(1.40, 1.20, z, enforce_protocol_ranges=False)
     if start == "cr":
         xy = np.asarray(DROP_XY_M)
     else:  # the unjittered layout: centre offset from the bounding box's as laid out
         mesh = tshirt_mesh_for(SHIRT, "coarse")
         p = (garment_flat if start == "ft" else garment_folded)(
-            mesh, TABLE, np.random.default_rng(0), StartCfg(0.0, 0.0), 0.0012
+            mesh, table, np.random.default_rng(0), StartCfg(0.0, 0.0), 0.0012
         )
         centre, yaw = _pose(mesh, p)
         assert np.hypot(*(p[:, :2].max(0) + p[:, :2].min(0)) / 2 - LAYOUT_CENTRE_XY_M) < 1e-9

@@ -89,18 +89,71 @@ def test_bad_run_configs_are_refused_with_the_choices():
 
 
 def test_a_run_collar_softens_the_trial_shirts_neckband():
-    from clothlab.protocols.runner import run_cloth, trial_scene
+    from clothlab.protocols.runner import DRESSING_COLLAR_N_M, run_cloth, trial_scene
 
-    plain = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
-                   head="sh")  # fmt: skip
-    rib = dataclasses.replace(plain, collar_stretch_n_m=300)
-    assert run_cloth(plain).collar_stretch_n_m is None
+    rib = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                 head="sh")  # fmt: skip
+    plain = dataclasses.replace(rib, collar_stretch_n_m=0)
+    stiff = dataclasses.replace(rib, collar_stretch_n_m=500)
+    assert rib.collar_stretch_n_m == DRESSING_COLLAR_N_M == 300.0  # Task 3's default: a rib band
     assert run_cloth(rib).collar_stretch_n_m == 300.0
+    assert run_cloth(plain).collar_stretch_n_m is None  # 0: no band, body fabric
+    assert run_cloth(stiff).collar_stretch_n_m == 500.0
     team = "panda-pair-dressing"
     assert trial_scene(rib, team).cloth == run_cloth(rib)
     # the head is made from the same ring: a softer collar changes no measure
     assert trial_scene(rib, team).head == trial_scene(plain, team).head
     assert rib.to_dict()["collar_stretch_n_m"] == 300.0
+    with pytest.raises(ConfigError, match="collar stretch stiffness"):
+        dataclasses.replace(rib, collar_stretch_n_m=-5)
+    with pytest.raises(ConfigError, match="for the dressing task"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="towel-fold",
+               collar_stretch_n_m=300)  # fmt: skip
+
+
+def test_the_dressing_layouts_lower_the_table_under_the_same_head_and_robots():
+    """``pedestals`` (default): the table 13 cm lower, the crown and the robots' bases where
+    ``table`` has them; every other task has no layout."""
+    from clothlab.protocols.dressing_layout import DRESSING_BASE_Z_M, DRESSING_LAYOUTS
+    from clothlab.protocols.runner import trial_scene
+    from clothlab.robots.mjcf import get_team
+
+    cfg = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                 head="sh")  # fmt: skip
+    assert cfg.layout == "pedestals"
+    team = "panda-pair-dressing"
+    scenes = {k: trial_scene(dataclasses.replace(cfg, layout=k), team) for k in DRESSING_LAYOUTS}
+    low, flat = scenes["pedestals"], scenes["table"]
+    assert flat.table.height_m == pytest.approx(0.73)
+    assert low.table.height_m == pytest.approx(0.60)
+    crown = {k: s.head.planes(s.table.height_m)["crown"] for k, s in scenes.items()}
+    assert crown["pedestals"] == pytest.approx(crown["table"]) == pytest.approx(0.98)
+    assert low.head.crown_height_m == pytest.approx(0.38)  # Paper C's crown above its table
+    assert all(m.base_xyz_m[2] == DRESSING_BASE_Z_M for m in get_team(team).members)
+    assert DRESSING_LAYOUTS["pedestals"].pedestal_height_m == pytest.approx(0.13)
+    assert DRESSING_LAYOUTS["table"].pedestal_height_m == 0.0
+    with pytest.raises(ConfigError, match="unknown dressing layout"):
+        dataclasses.replace(cfg, layout="floor")
+    with pytest.raises(ConfigError, match="for the dressing task"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="towel-fold",
+               layout="table")  # fmt: skip
+
+
+def test_a_dressing_run_from_before_the_layouts_is_refused_with_how_to_resume_it(tmp_path):
+    import json
+
+    from clothlab.protocols.runner import _check_run_file
+
+    cfg = RunCfg(task="dressing", start="pg2", object_name="hm-s", strategy="dressing",
+                 head="sh")  # fmt: skip
+    old = {k: v for k, v in cfg.to_dict().items() if k != "layout"}
+    old["collar_stretch_n_m"] = None  # what a run of that time wrote: no band
+    (tmp_path / "run.json").write_text(json.dumps({"config": old}))
+    with pytest.raises(ConfigError, match="--layout table --collar-stretch 0 resumes it"):
+        _check_run_file(tmp_path, cfg, overwrite=False)
+    # and so it resumes
+    _check_run_file(tmp_path, dataclasses.replace(cfg, layout="table", collar_stretch_n_m=0),
+                    overwrite=False)  # fmt: skip
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):

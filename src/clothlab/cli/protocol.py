@@ -6,6 +6,7 @@ import argparse
 import json
 
 from clothlab.cli.executor_args import add_executor_args, executor_settings
+from clothlab.protocols.dressing_layout import DRESSING_LAYOUTS
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -49,9 +50,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--collar-stretch",
         type=float,
         metavar="N_PER_M",
-        help="a rib-knit neckband: the stretch and area stiffness [N/m] of the shirt's 2 cm "
-        "collar band, softer than the body's jersey (1500 N/m); default: the collar is body "
-        "fabric (docs/tshirt.md)",
+        help="the rib-knit neckband: the stretch and area stiffness [N/m] of the shirt's 2 cm "
+        "collar band (default 300, a fifth of the body jersey's 1500 N/m; 0: no band, the "
+        "collar is body fabric; docs/tshirt.md)",
+    )
+    dress.add_argument(
+        "--layout",
+        choices=tuple(DRESSING_LAYOUTS),
+        help="the scene: pedestals (default; the table 0.60 m, the robots on 0.13 m pedestals, "
+        "the crown 0.38 m above the table as in Paper C) or table (everything on one 0.73 m "
+        "table, the crown 0.25 m above it: clothlab's layout before 2026-12-24)",
     )
     run.add_argument("--strategy", help="strategy (default: the task's baseline)")
     run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
@@ -132,7 +140,7 @@ def run_run(args: argparse.Namespace) -> int:
         strategy=args.strategy or default_strategy(args.task), trials=args.trials,
         preset=args.preset, seed=args.seed, workers=args.workers, head=args.head,
         tshirt_measures=measures, snapshot_every_s=args.snapshot_every,
-        collar_stretch_n_m=args.collar_stretch,
+        collar_stretch_n_m=args.collar_stretch, layout=args.layout,
     )  # fmt: skip
     bar = None
     if not args.quiet:
@@ -169,9 +177,10 @@ def _object(args: argparse.Namespace, spec) -> tuple[str, tuple[float, ...] | No
     letters = [getattr(args, k) for k in "ABCD"]
     if spec.name != "dressing":
         if (args.head or args.tshirt or any(v is not None for v in letters) or args.Ln
-                or args.collar_stretch is not None):  # fmt: skip
+                or args.collar_stretch is not None or args.layout):  # fmt: skip
             raise ConfigError(
-                "--head, --tshirt, --A…--D, --Ln and --collar-stretch are for the dressing task"
+                "--head, --tshirt, --A…--D, --Ln, --collar-stretch and --layout are for the "
+                "dressing task"
             )
         return args.object or spec.objects[0], None
     if args.Ln is not None and any(v is None for v in letters):

@@ -35,6 +35,9 @@ from clothlab.errors import ClothlabError, ConfigError
 from clothlab.validate import require_non_negative, require_positive
 
 RUN_FILE = "run.json"
+DRESSING_COLLAR_N_M = 300.0
+"""Task 3's default neckband: a rib-knit collar band at this stretch and area stiffness, a
+fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
 RESULT_FILE = "result.json"
 
 
@@ -68,7 +71,11 @@ class RunCfg:
     optionally its measured neck-ring length L_n [m] (the heads are then made from it)."""
     collar_stretch_n_m: float | None = None
     """Task 3: the T-shirt's neckband stiffness (:attr:`~clothlab.cloth.tshirt.TShirtCfg.
-    collar_stretch_n_m`, a rib-knit collar softer than the body); None: body fabric [N/m]."""
+    collar_stretch_n_m`, a rib-knit collar softer than the body); None: the task's default
+    :data:`DRESSING_COLLAR_N_M`; 0: no band, the collar is body fabric [N/m]."""
+    layout: str | None = None
+    """Task 3: the scene layout (:data:`~clothlab.protocols.dressing_layout.DRESSING_LAYOUTS`);
+    None: :data:`~clothlab.protocols.dressing_layout.DEFAULT_LAYOUT`."""
     snapshot_every_s: float = 0.0
     """Time between the cloth snapshots each trial's recording stores besides those at the
     phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
@@ -89,11 +96,18 @@ class RunCfg:
                 self, "tshirt_measures", tuple(float(m) for m in self.tshirt_measures)
             )
         resolve_cloth(self.object_name, self.tshirt_measures)
-        if self.collar_stretch_n_m is not None:
-            if self.task != "dressing":
-                raise ConfigError("a collar stiffness is for the dressing task's T-shirt")
-            object.__setattr__(self, "collar_stretch_n_m", float(self.collar_stretch_n_m))
+        if self.task == "dressing":
+            from clothlab.protocols.dressing_layout import DEFAULT_LAYOUT, get_dressing_layout
+
+            collar = (
+                DRESSING_COLLAR_N_M if self.collar_stretch_n_m is None else self.collar_stretch_n_m
+            )
+            object.__setattr__(self, "collar_stretch_n_m", float(collar))
             run_cloth(self)  # validates the stiffness
+            object.__setattr__(self, "layout", self.layout or DEFAULT_LAYOUT)
+            get_dressing_layout(self.layout)
+        elif self.collar_stretch_n_m is not None or self.layout is not None:
+            raise ConfigError("a collar stiffness and a layout are for the dressing task")
         get_resolution(self.preset)
         strategy = get_strategy(self.strategy)
         if self.task not in strategy.supports:
@@ -141,7 +155,7 @@ def run_cloth(cfg: RunCfg):
     from clothlab.cloth.catalog import resolve_cloth
 
     obj = resolve_cloth(cfg.object_name, cfg.tshirt_measures)
-    if cfg.collar_stretch_n_m is None:
+    if not cfg.collar_stretch_n_m:  # None (not Task 3) or 0 (no band)
         return obj
     return dataclasses.replace(obj, collar_stretch_n_m=cfg.collar_stretch_n_m)
 
@@ -158,11 +172,14 @@ def trial_scene(cfg: RunCfg, team: str):
         from clothlab.platform.head import HeadCfg
         from clothlab.platform.head_scene import HeadPlacementCfg
         from clothlab.platform.table import TableCfg
+        from clothlab.protocols.dressing_layout import get_dressing_layout
 
         # the head is made for the shirt: L_n is its simulated ring's (or a custom shirt's given)
         head = HeadCfg(cfg.head, round(head_neck_length_m(obj), 4))
-        extra = {"head": HeadPlacementCfg(head),
-                 "table": TableCfg(1.40, 1.20, 0.73, enforce_protocol_ranges=False)}  # fmt: skip
+        layout = get_dressing_layout(cfg.layout)
+        table = TableCfg(1.40, 1.20, layout.table_height_m, enforce_protocol_ranges=False)
+        extra = {"head": HeadPlacementCfg(head, crown_height_m=layout.crown_height_m),
+                 "table": table}  # fmt: skip
     return SceneCfg(
         cloth=obj,
         resolution=get_resolution(cfg.preset),
@@ -335,14 +352,25 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
     path = out / RUN_FILE
     if path.exists() and not overwrite:
         old = json.loads(path.read_text())["config"]
+        before_layouts = cfg.task == "dressing" and "layout" not in old
+        if before_layouts:  # what its keys meant then: one table, no collar band
+            old = {**old, "layout": "table",
+                   "collar_stretch_n_m": old.get("collar_stretch_n_m") or 0.0}  # fmt: skip
         free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
         now = {k: v for k, v in cfg.to_dict().items() if k not in free}
         # keys added since a run was written (Task 3's) read as their defaults
         same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None)
                 for k, v in now.items()}  # fmt: skip
         if same != now:
+            differ = ", ".join(f"{k} {same[k]!r} there, {now[k]!r} here" for k in now
+                               if same[k] != now[k])  # fmt: skip
+            hint = ""
+            if before_layouts:
+                hint = (" (written before Task 3 had layouts and a rib collar by default: "
+                        "--layout table --collar-stretch 0 resumes it as it was)")  # fmt: skip
             raise ConfigError(
-                f"{out} holds a run with another config ({old}); use another --out or --overwrite"
+                f"{out} holds a run with another config ({differ}){hint}; use another --out or "
+                "--overwrite"
             )
         if old["trials"] >= cfg.trials:
             return

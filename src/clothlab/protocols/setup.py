@@ -50,6 +50,11 @@ class TrialSetupCfg:
     opening_m: float = 0.0
     """Garments held at two points: the panels hang this far apart at the collar, held open
     (:func:`~clothlab.cloth.garment_start.garment_held_open`); 0 hangs them together [m]."""
+    hold_base_z_m: float | None = None
+    """pg1/pg2: the world height the hold's height is measured from, in place of the table top
+    (``hold_clearance_m`` then keeps the lowest point that far above it, ``hold_height_max_m``
+    bounds the hold above it): a hold where the arms reach it in every layout [m]; None: the
+    table top."""
     lean_rad: float | None = None
     """Pandas: hold with the tools leaning this far towards the other hand (or, holding one
     point, the other robot) (:func:`~clothlab.robots.motion.leaning_down_pose`) [rad]; None for
@@ -59,6 +64,11 @@ class TrialSetupCfg:
         require_positive("hold clearance", self.hold_clearance_m, "m")
         require_positive("hold height", self.hold_height_max_m, "m")
         require_positive("settle time", self.settle_s, "s")
+
+
+def hold_base_z(cfg: TrialSetupCfg, table_height_m: float) -> float:
+    """The height a setup's hold is measured from [m]: its ``hold_base_z_m``, or the table top."""
+    return table_height_m if cfg.hold_base_z_m is None else cfg.hold_base_z_m
 
 
 def pregrasp_corners(start: str, mesh, cfg: TrialSetupCfg | None = None) -> tuple[str, ...]:
@@ -84,8 +94,8 @@ def _garment_hold(mesh, points, table, cfg: TrialSetupCfg, thickness: float, rng
     reach = float(np.ptp(mesh.rest_uv[:, 1]))
     x, y = cfg.hold_centre_xy_m
     dx, dy = rng.uniform(-cfg.hold_jitter_m, cfg.hold_jitter_m, size=2)
-    top = np.array([x + dx, y + dy, table.height_m + min(reach + cfg.hold_clearance_m,
-                                                         cfg.hold_height_max_m)])  # fmt: skip
+    top = np.array([x + dx, y + dy, hold_base_z(cfg, table.height_m)
+                    + min(reach + cfg.hold_clearance_m, cfg.hold_height_max_m)])  # fmt: skip
     if len(points) == 2 and cfg.opening_m > 0.0:
         return garment_held_open(mesh, top, cfg.opening_m, thickness)
     held = tuple(mesh.vertex(n) for n in points)
@@ -114,7 +124,7 @@ def _hanging_from(mesh, corners, table, cfg: TrialSetupCfg, thickness: float, rn
     x -= cfg.pg1_offset_m if len(held) == 1 else 0.0  # the "left" member holds a lone corner
     dx, dy = rng.uniform(-cfg.hold_jitter_m, cfg.hold_jitter_m, size=2)
     yaw = rng.uniform(-cfg.hold_yaw_jitter_rad, cfg.hold_yaw_jitter_rad)
-    top = np.array([x + dx, y + dy, table.height_m + height])
+    top = np.array([x + dx, y + dy, hold_base_z(cfg, table.height_m) + height])
     across = np.array([np.cos(yaw), np.sin(yaw), 0.0])
     if len(held) == 1:  # hung from -u-v, the long edge runs towards +x: to the other robot
         across = -across
@@ -226,12 +236,48 @@ def team_cfg(scene):
     """The scene's robot team as its IK model sees it: with the head's obstacles, if any."""
     from clothlab.robots.mjcf import get_team
 
-    team = get_team(scene.team)
+    team = _on_scene_table(get_team(scene.team), scene.table.height_m)
     if scene.head is None:
         return team
     from clothlab.platform.head_scene import head_obstacles
 
     return team.with_obstacles(*head_obstacles(scene.head, scene.table.height_m))
+
+
+PEDESTAL_SIDE_M = 0.20
+"""Side of the square pedestal under a robot whose base stands above the table top [m] (a
+Panda's base is about 0.2 m across)."""
+
+
+def _on_scene_table(team, table_height_m: float):
+    """The team with its ``table`` obstacle at the scene's table height, and pedestals.
+
+    A team's registered ``table`` box is the table its bases stand on. Where the scene's table
+    top is lower (Task 3's ``pedestals`` layout), the box goes down to it and every fixed base
+    above it gets a pedestal box from the table top up to the base, so the IK keeps the arms
+    off both.
+    """
+    import dataclasses
+
+    from clothlab.robots.mjcf import BoxCfg
+
+    table = next((o for o in team.obstacles if o.name == "table"), None)
+    if table is None or abs(table.center_m[2] + 0.5 * table.size_m[2] - table_height_m) < 1e-9:
+        return team
+    lowered = BoxCfg("table", (table.center_m[0], table.center_m[1], 0.5 * table_height_m),
+                     (table.size_m[0], table.size_m[1], table_height_m))  # fmt: skip
+    pedestals = [
+        BoxCfg(
+            f"{m.prefix}_pedestal",
+            (x, y, 0.5 * (z + table_height_m)),
+            (PEDESTAL_SIDE_M, PEDESTAL_SIDE_M, z - table_height_m),
+        )
+        for m in team.members
+        for x, y, z in [m.base_xyz_m]
+        if z > table_height_m + 1e-9
+    ]
+    others = tuple(o for o in team.obstacles if o.name != "table")
+    return dataclasses.replace(team, obstacles=(*others, lowered)).with_obstacles(*pedestals)
 
 
 def _assign(world, points: list[tuple[str, np.ndarray]]) -> dict[str, str]:

@@ -16,10 +16,13 @@ effectors as a team — a centroid and a formation — and this counterpart foll
    stretches back open. When both halves show more than ``free_fraction`` of their area free,
    the team moves down, wiggling, to the lowest height its hands can reach without touching
    the head (computed from the head's known shape), and lets go; the shirt slides the rest of
-   the way down under its weight. Two optional steps come before letting go, both off by
-   default: a sweep to either side at the floor (``floor_sweep_m``), a pull further down
-   with the formation opened (``floor_pull_m``), and a twist of the formation at the lowest
-   point (``floor_twist_rad``).
+   the way down under its weight. Three steps come before letting go (clothlab's additions,
+   on by default since 2026-12-24; each can be set to 0): a pull further down with the
+   formation opened (``floor_pull_m``), a sweep to either side at the pull's depth
+   (``floor_sweep_m``, ``sweep_after_pull``; without it, at the floor before the pull), and a
+   twist of the formation there (``floor_twist_rad``). With the rib collar of Task 3's default
+   T-shirt they slide the collar's arcs off the crown and past the head's widest part
+   (docs/dressing.md).
 4. **Restart.** An end-effector force above ``force_limit_n``, or a dressing step that runs out
    of time, sends the team back to the pre-position to start again from 2 (up to
    ``attempts`` times).
@@ -51,7 +54,8 @@ import numpy as np
 
 from clothlab.cloth.start import get_start
 from clothlab.errors import ClothlabError, ConfigError, UnreachableError
-from clothlab.protocols.setup import TrialSetupCfg
+from clothlab.protocols.dressing_layout import DRESSING_BASE_Z_M
+from clothlab.protocols.setup import TrialSetupCfg, hold_base_z
 from clothlab.protocols.strategy import Strategy, TrialRun
 from clothlab.robots.ik import Pose
 from clothlab.robots.motion import leaning_down_pose as team_pose
@@ -145,7 +149,7 @@ class StrategyDressing(Strategy):
     centre_gain_m = 0.03
     """... and moves it by this much times the halves' free-area difference (a fraction) [m],
     ..."""
-    centre_range_m = 0.03
+    centre_range_m = 0.05
     """... staying within this of the head's axis in y [m]."""
     wiggle_m = 0.004
     """Standard deviation of the random wiggle in x and z [m] ..."""
@@ -201,17 +205,17 @@ class StrategyDressing(Strategy):
     """... and this far outwards along the formation, in one move [m]; ``release_lift_m = 0``
     moves them out level (for a team whose arms touch the cloth: what lies on a hand goes up
     with it; the dressing team's do not)."""
-    floor_sweep_m = 0.0
+    floor_sweep_m = 0.05
     """At the descent's floor, before letting go, the team moves this far to −y, then to +y, then
     back, so that each of the collar's free arcs in turn is pulled off the head and can drop
     past its widest part [m]; 0: no sweep."""
     sweep_step_m = 0.02
     """The sweep moves in steps of at most this [m]."""
-    sweep_after_pull = False
+    sweep_after_pull = True
     """With a ``floor_pull_m``: sweep after the pull, at its depth and opened formation, instead
     of at the floor before it (the held neck points lower, dragging each arc further down the
     head's side)."""
-    floor_twist_rad = 0.0
+    floor_twist_rad = 0.25
     """Last, at the lowest point the team reached (the pull's depth, or the floor), the
     formation turns about the vertical through its centre this far one way, then the other,
     then back, in steps of ``twist_step_rad``: a ring held still on the head's sides by
@@ -219,7 +223,7 @@ class StrategyDressing(Strategy):
     is drawn) [rad]; 0: no twist."""
     twist_step_rad = 0.05
     """The twist turns in steps of at most this [rad]."""
-    floor_pull_m = 0.0
+    floor_pull_m = 0.05
     """After the floor (and its sweep), the team opens to ``stretch`` times the neck width, where
     the hands pass beside the head lower down, and goes down to this far below the head's cut
     plane before letting go, pulling the collar past the head's lower half [m]; 0: lets go at
@@ -235,11 +239,15 @@ class StrategyDressing(Strategy):
     carry_side_x_m = -0.40
     """GR1 carries the shirt to the pg1 hold through this world x, clear of the head [m] ..."""
     carry_height_m = 0.65
-    """... with the hand this high above the table (the shirt hangs clear of it) [m]."""
+    """... with the hand this high above the robots' bases (the shirt hangs clear of the table
+    in every layout) [m]."""
 
-    setup = TrialSetupCfg(hold_centre_xy_m=(0.0, -0.28), hold_clearance_m=0.06, lean_rad=0.5)
+    setup = TrialSetupCfg(hold_centre_xy_m=(0.0, -0.28), hold_clearance_m=0.06, lean_rad=0.5,
+                          hold_base_z_m=DRESSING_BASE_Z_M)  # fmt: skip
     """pg1/pg2: the collar's neck points (where it meets the shoulder seams) are held, the shirt
-    hanging between the robots and the head."""
+    hanging between the robots and the head, its hem 6 cm above the robots' bases (above the
+    table in the ``table`` layout, 19 cm above it on ``pedestals``: the hold stays where the arms
+    were tuned to reach it)."""
 
     def planned_grasps(self, task: str, start: str) -> dict[str, tuple[float, float]]:
         """The collar's two neck points (fractions of the flat shirt's width and height)."""
@@ -661,9 +669,11 @@ class StrategyDressing(Strategy):
 
     def carry_waypoints(self, picked, table_z: float, shirt) -> tuple[list[np.ndarray], Pose]:
         """The carry's tool positions (the tool pointing down) and the pg1 hold's pose."""
-        setup, x_side, high = self.setup, self.carry_side_x_m, table_z + self.carry_height_m
+        setup, x_side = self.setup, self.carry_side_x_m
+        base_z = hold_base_z(setup, table_z)
+        high = base_z + self.carry_height_m
         lift = min(shirt.length_m + setup.hold_clearance_m, setup.hold_height_max_m)
-        hold = np.array([*setup.hold_centre_xy_m, table_z + lift])
+        hold = np.array([*setup.hold_centre_xy_m, base_z + lift])
         path = [
             (picked[0], picked[1], table_z + 0.25),
             (x_side, min(picked[1], 0.15), table_z + 0.40),
