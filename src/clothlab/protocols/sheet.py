@@ -46,6 +46,19 @@ ROTATION_NOTE = (
 )
 
 
+def dressing_scene_note(config: dict[str, Any]) -> str:
+    """Task 3: the run's layout and neckband, as a report note (a run's ``config``)."""
+    from clothlab.protocols.dressing_layout import get_dressing_layout
+
+    layout = get_dressing_layout(config.get("layout") or "table")  # a run from before layouts
+    collar = config.get("collar_stretch_n_m")
+    band = f"a {collar:g} N/m rib-knit neckband" if collar else "no neckband (body jersey)"
+    return (
+        f"Scene layout '{layout.name}': {layout.description}. T-shirt: {band}. "
+        "See docs/dressing.md, 'The scene'."
+    )
+
+
 def build_sheet(
     spec: ProtocolSpec,
     *,
@@ -71,6 +84,8 @@ def build_sheet(
     trials = sorted(trials, key=lambda t: t.trial)
     segments = max((len(t.segments) for t in trials), default=1)
     notes = [ROTATION_NOTE] if spec.task == 1 else []
+    if spec.name == "dressing":
+        notes.append(dressing_scene_note(config))
     planned = trials[0].planned_grasps if trials else {}
     code = spec.sheet_code(object_name, variant)
     return {
