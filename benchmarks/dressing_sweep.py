@@ -9,8 +9,11 @@ the centring by the simulated neck ring (privileged state) and, where ``--lift``
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial. The
 floor steps come from the command line only: left out, each is off here (the baseline has had
-them on since 2026-12-24: ``--sweep 0.05 --pull 0.05 --sweep-after-pull --twist 0.25
---centre-range 0.05``).
+them on since 2026-12-24: ``--sweep 0.05 --pull 0.05 --sweep-after-pull --twist 0.25``). A run
+from before 2026-12-24 (no ``layout`` in its ``run.json``) is rerun as it was made: the table
+layout, no neckband, the 3 cm centring range, unless the options say otherwise. The IK model's
+table follows the scene's (with ``--table-drop`` too, since 2026-12-24; before, it stayed at
+the layout's height), so earlier ``--table-drop`` results repeat only with their code.
 
 Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 [--pull 0.05]
 --out DIR``.
@@ -72,7 +75,8 @@ def main() -> None:
     ap.add_argument("--balance", type=float, default=None,
                     help="StrategyDressing.free_balance (default 1: off)")  # fmt: skip
     ap.add_argument("--centre-range", type=float, default=None,
-                    help="StrategyDressing.centre_range_m (default 0.03)")  # fmt: skip
+                    help="StrategyDressing.centre_range_m (default: the baseline's 0.05; "
+                    "0.03 for a run from before 2026-12-24)")  # fmt: skip
     ap.add_argument("--steer", choices=("free_area", "ring_oracle", "cloth_centroid"),
                     default=None,
                     help="StrategyDressing.steer_by (default free_area; cloth_centroid steers "
@@ -126,6 +130,7 @@ def main() -> None:
     if "layout" not in config:  # written before Task 3's layouts: what its keys meant then
         config["layout"] = "table"
         config["collar_stretch_n_m"] = config.get("collar_stretch_n_m") or 0.0
+        StrategyDressing.centre_range_m = 0.03
     if a.collar_stretch is not None:
         config["collar_stretch_n_m"] = a.collar_stretch
     if a.layout is not None:

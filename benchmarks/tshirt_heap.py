@@ -44,9 +44,11 @@ def main() -> None:
 
         rec = read_recording(a.rec)
         m = rec.meta
+        # a recording from before 2026-12-24 has no layout: the table layout, no neckband
         cfg = RunCfg(task=m["task"], start=m["start"], object_name=m["object"],
                      strategy=m["strategy"], trials=1, preset=m["preset"],
-                     head=m["head_size"])  # fmt: skip
+                     head=m["head_size"], layout=m.get("layout", "table"),
+                     collar_stretch_n_m=m.get("collar_stretch_n_m") or 0.0)  # fmt: skip
     strategy = get_strategy(cfg.strategy)()
     scene = trial_scene(cfg, strategy.team)
     table_z = scene.table.height_m
@@ -59,8 +61,9 @@ def main() -> None:
 
         recorded_z = rec.meta["table"]["height_m"]
         if abs(recorded_z - table_z) > 1e-9:
-            ap.error(f"{a.rec} was recorded over a table {recorded_z} m high, not the protocol "
-                     f"scene's {table_z} m (--table-drop runs are not supported)")  # fmt: skip
+            ap.error(f"{a.rec} was recorded over a table {recorded_z} m high, not its layout's "
+                     f"{table_z} m (runs of benchmarks/dressing_sweep.py --table-drop are not "
+                     "supported)")  # fmt: skip
         mesh, pos = cloth_mesh(scene), np.asarray(rec.final["positions"], dtype=float)
         cut = scene.head.planes(table_z)["cut"]
     world = ClothWorld(scene, mesh, pos)

@@ -1,6 +1,9 @@
 """``clothlab protocol``: list, run (the cheap idle strategy), errors."""
 
+import argparse
 import json
+
+import pytest
 
 from clothlab.cli.main import main
 
@@ -51,4 +54,9 @@ def test_protocol_run_dressing_refuses_bad_heads_and_shirts(tmp_path, capsys):
     assert main(["protocol", "run", "towel", "--start", "pg2", "--collar-stretch", "300",
                  "--out", str(tmp_path)]) == 2  # fmt: skip
     assert "dressing task" in capsys.readouterr().err
+    assert main(["protocol", "run", "towel", "--start", "pg2", "--layout", "table",
+                 "--out", str(tmp_path)]) == 2  # fmt: skip
+    assert "dressing task" in capsys.readouterr().err
+    with pytest.raises((SystemExit, argparse.ArgumentError), match=r"pedestals|2"):
+        main([*base, "--head", "sh", "--layout", "floor"])  # argparse's choices
     assert not any(tmp_path.iterdir())  # nothing written

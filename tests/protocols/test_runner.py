@@ -139,7 +139,10 @@ def test_the_dressing_layouts_lower_the_table_under_the_same_head_and_robots():
                layout="table")  # fmt: skip
 
 
-def test_a_dressing_run_from_before_the_layouts_is_refused_with_how_to_resume_it(tmp_path):
+def test_a_dressing_run_from_before_the_layouts_is_refused_and_other_tasks_resume(tmp_path):
+    """A dressing run.json without ``layout`` ran the old defaults (table layout, no band, no
+    floor steps): no setting of this code continues it. An old run of another task, without the
+    Task 3 keys, still resumes."""
     import json
 
     from clothlab.protocols.runner import _check_run_file
@@ -149,11 +152,19 @@ def test_a_dressing_run_from_before_the_layouts_is_refused_with_how_to_resume_it
     old = {k: v for k, v in cfg.to_dict().items() if k != "layout"}
     old["collar_stretch_n_m"] = None  # what a run of that time wrote: no band
     (tmp_path / "run.json").write_text(json.dumps({"config": old}))
-    with pytest.raises(ConfigError, match="--layout table --collar-stretch 0 resumes it"):
-        _check_run_file(tmp_path, cfg, overwrite=False)
-    # and so it resumes
-    _check_run_file(tmp_path, dataclasses.replace(cfg, layout="table", collar_stretch_n_m=0),
-                    overwrite=False)  # fmt: skip
+    for again in (cfg, dataclasses.replace(cfg, layout="table", collar_stretch_n_m=0)):
+        with pytest.raises(ConfigError, match=r"before 2026-12-24.*git_revision"):
+            _check_run_file(tmp_path, again, overwrite=False)
+    _check_run_file(tmp_path, cfg, overwrite=True)  # --overwrite starts it afresh
+    assert json.loads((tmp_path / "run.json").read_text())["config"]["layout"] == "pedestals"
+
+    towel = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="towel-fold")
+    old = {k: v for k, v in towel.to_dict().items()
+           if k not in ("layout", "collar_stretch_n_m", "head", "tshirt_measures")}  # fmt: skip
+    folder = tmp_path / "towel"
+    folder.mkdir()
+    (folder / "run.json").write_text(json.dumps({"config": old}))
+    _check_run_file(folder, towel, overwrite=False)  # resumes: no error
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):

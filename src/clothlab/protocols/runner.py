@@ -104,7 +104,9 @@ class RunCfg:
             )
             object.__setattr__(self, "collar_stretch_n_m", float(collar))
             run_cloth(self)  # validates the stiffness
-            object.__setattr__(self, "layout", self.layout or DEFAULT_LAYOUT)
+            object.__setattr__(
+                self, "layout", DEFAULT_LAYOUT if self.layout is None else self.layout
+            )
             get_dressing_layout(self.layout)
         elif self.collar_stretch_n_m is not None or self.layout is not None:
             raise ConfigError("a collar stiffness and a layout are for the dressing task")
@@ -264,6 +266,7 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
         "team": strategy.team, "members": sorted(w.robots), "corners": dict(w.mesh.named),
         "cloth_area_m2": obj.area_m2, "cloth_size_m": list(size_m(obj)),
         "table": dataclasses.asdict(w.cfg.table), "head_size": cfg.head,
+        "layout": cfg.layout, "collar_stretch_n_m": cfg.collar_stretch_n_m,
         "head": None if scene.head is None else dataclasses.asdict(scene.head),
         "neck_ring": [int(i) for i in getattr(w.mesh, "neck_ring", ())],
         "head_clearance_m": float(min(ep.head_clearance_m, 1.0)),
@@ -352,10 +355,14 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
     path = out / RUN_FILE
     if path.exists() and not overwrite:
         old = json.loads(path.read_text())["config"]
-        before_layouts = cfg.task == "dressing" and "layout" not in old
-        if before_layouts:  # what its keys meant then: one table, no collar band
-            old = {**old, "layout": "table",
-                   "collar_stretch_n_m": old.get("collar_stretch_n_m") or 0.0}  # fmt: skip
+        if cfg.task == "dressing" and "layout" not in old:
+            raise ConfigError(
+                f"{out} holds a dressing run from before 2026-12-24, made on the table layout "
+                "with the baseline's old defaults (no floor steps, a 3 cm centring range, "
+                f"collar {old.get('collar_stretch_n_m') or 'body fabric'}); this code would "
+                "continue it with other ones. Finish it with the code of its run.json's "
+                "git_revision, or use another --out (or --overwrite)"
+            )
         free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
         now = {k: v for k, v in cfg.to_dict().items() if k not in free}
         # keys added since a run was written (Task 3's) read as their defaults
@@ -364,12 +371,8 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
         if same != now:
             differ = ", ".join(f"{k} {same[k]!r} there, {now[k]!r} here" for k in now
                                if same[k] != now[k])  # fmt: skip
-            hint = ""
-            if before_layouts:
-                hint = (" (written before Task 3 had layouts and a rib collar by default: "
-                        "--layout table --collar-stretch 0 resumes it as it was)")  # fmt: skip
             raise ConfigError(
-                f"{out} holds a run with another config ({differ}){hint}; use another --out or "
+                f"{out} holds a run with another config ({differ}); use another --out or "
                 "--overwrite"
             )
         if old["trials"] >= cfg.trials:

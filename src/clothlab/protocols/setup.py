@@ -27,10 +27,11 @@ class TrialSetupCfg:
     """How a trial's start configuration is set up with robots."""
 
     hold_clearance_m: float = 0.08
-    """pg1/pg2: the hanging cloth's lowest point starts this far above the table top [m] ..."""
+    """pg1/pg2: the hanging cloth's lowest point starts this far above the table top (or
+    ``hold_base_z_m``) [m] ..."""
     hold_height_max_m: float = 0.60
-    """... unless that puts the hold higher than this above the table top; then the cloth's
-    lower part lies on the table (the arms' reach bounds the hold) [m]."""
+    """... unless that puts the hold higher than this above it; then the cloth's lower part
+    lies on the table (the arms' reach bounds the hold) [m]."""
     hold_centre_xy_m: tuple[float, float] = (0.0, 0.0)
     """pg1/pg2: world x, y of the held edge's centre (pg2) or the point the lone held corner is
     offset from (pg1) [m]; the table's centre by default. Held outside the table's footprint,
@@ -64,6 +65,8 @@ class TrialSetupCfg:
         require_positive("hold clearance", self.hold_clearance_m, "m")
         require_positive("hold height", self.hold_height_max_m, "m")
         require_positive("settle time", self.settle_s, "s")
+        if self.hold_base_z_m is not None:
+            require_positive("hold base height", self.hold_base_z_m, "m")
 
 
 def hold_base_z(cfg: TrialSetupCfg, table_height_m: float) -> float:
