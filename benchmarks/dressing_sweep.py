@@ -85,6 +85,10 @@ def main() -> None:
     ap.add_argument("--sweep-after-pull", action="store_true",
                     help="StrategyDressing.sweep_after_pull: the sweep at the pull's depth, "
                     "after it")  # fmt: skip
+    ap.add_argument("--pull-open", type=float, default=None, metavar="F",
+                    help="StrategyDressing.pull_stretch_max: the pull may open the formation up "
+                    "to F times the neck width where the hands would not get down otherwise "
+                    "(default 1.05: no wider)")  # fmt: skip
     ap.add_argument("--twist", type=float, default=0.0, metavar="RAD",
                     help="StrategyDressing.floor_twist_rad (default 0: off)")  # fmt: skip
     ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",
@@ -122,6 +126,10 @@ def main() -> None:
     if not 0.0 <= a.twist <= 0.5:
         ap.error(f"--twist must be between 0 and 0.5 rad, got {a.twist}")
     StrategyDressing.floor_twist_rad = a.twist
+    if a.pull_open is not None:
+        if not 1.0 <= a.pull_open <= 1.45:
+            ap.error(f"--pull-open must be between 1.0 and 1.45, got {a.pull_open}")
+        StrategyDressing.pull_stretch_max = a.pull_open
     if a.lift is not None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")

@@ -657,3 +657,25 @@ def test_an_unknown_steering_rule_is_refused():
     )  # fmt: skip
     with pytest.raises(ConfigError, match="steer_by"):
         s.run(trial)
+
+
+def test_the_pull_opens_wider_only_where_the_hands_would_not_get_down_otherwise():
+    """``pull_stretch_max``: round the small head the pull keeps ``stretch``; round the big one
+    it takes the narrowest formation whose hands clear the head down to the pull's depth."""
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+
+    s, a, z = _without_floor_steps(), 0.154, 0.60
+    s.floor_pull_m = 0.05
+    small, big = (HeadPlacementCfg(HeadCfg(k, 0.4175), crown_height_m=0.38) for k in ("sh", "bh"))
+    assert s._pull_opening(big, z, big.xy_m, a) == pytest.approx(s.stretch * a)  # default: off
+    s.pull_stretch_max = 1.40
+    assert s._pull_opening(small, z, small.xy_m, a) == pytest.approx(s.stretch * a)
+    wide = s._pull_opening(big, z, big.xy_m, a)
+    depth = big.planes(z)["cut"] - s.floor_pull_m
+    assert s.stretch * a < wide < s.pull_stretch_max * a
+    assert s._lowest(big, z, big.xy_m, wide) <= depth + 1e-9
+    assert s._lowest(big, z, big.xy_m, wide - 0.01 * a) > depth  # the narrowest that does
+    s.pull_stretch_max, s.floor_pull_m = 1.20, 0.05  # none reaches: the one that gets lowest
+    low = s._pull_opening(big, z, big.xy_m, a)
+    assert low == pytest.approx(1.20 * a)

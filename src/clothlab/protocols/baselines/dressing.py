@@ -228,6 +228,10 @@ class StrategyDressing(Strategy):
     the hands pass beside the head lower down, and goes down to this far below the head's cut
     plane before letting go, pulling the collar past the head's lower half [m]; 0: lets go at
     the floor."""
+    pull_stretch_max = 1.05
+    """The pull opens to ``stretch`` times the neck width, or, where the hands would not get
+    down to the pull's depth so (the big head), to the narrowest formation up to this many
+    times it that does (or gets lowest) [-]; equal to ``stretch``: no wider."""
     flat_pinch_height_m = 0.004
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
@@ -511,7 +515,7 @@ class StrategyDressing(Strategy):
         pull was skipped). True unless a force restarts the attempt.
         """
         centre = np.array(centre, dtype=float)
-        wide = self.stretch * neck_w
+        wide = self._pull_opening(head, table_z, centre[:2], neck_w)
         target = max(head.planes(table_z)["cut"] - self.floor_pull_m,
                      self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
         if target >= centre[2] - 1e-6:
@@ -531,6 +535,24 @@ class StrategyDressing(Strategy):
         if self.sweep_after_pull and not self._sweep(trial, centre, wide):
             return False
         return self._twist(trial, centre, wide)
+
+    def _pull_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
+        """The pull's formation: ``stretch`` times the neck width, wider where needed [m].
+
+        Searched from ``stretch`` up to ``pull_stretch_max`` in steps of 0.01: the first whose
+        hands clear the head down to the pull's depth, else the one that gets them lowest. Held
+        wider, the collar's arcs straighten between the hands and must stretch round the head
+        to pass it (the ``hm-s`` ring of 0.417 m spans at most 0.209 m between its neck points).
+        """
+        depth = head.planes(table_z)["cut"] - self.floor_pull_m
+        best, best_z = self.stretch * neck_width_m, np.inf
+        for f in np.arange(self.stretch, max(self.stretch, self.pull_stretch_max) + 1e-9, 0.01):
+            z = self._lowest(head, table_z, centre_xy, f * neck_width_m)
+            if z <= depth + 1e-9:
+                return float(f * neck_width_m)
+            if z < best_z - 1e-9:
+                best, best_z = float(f * neck_width_m), z
+        return best
 
     def _descent_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
         """The descent's formation: the narrowest whose hands still get below the cut [m].
