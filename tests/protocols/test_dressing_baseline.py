@@ -176,7 +176,7 @@ def test_the_descent_keeps_the_centred_position_not_the_heads():
     centres = []
     s._go = lambda trial, centre, opening, yaw: centres.append(np.array(centre, dtype=float))
     s._too_strong = lambda trial: False
-    s._lowest = lambda head, table_z, centre_xy, opening: 0.90
+    s._descent_floor = lambda head, table_z, centre_xy, opening: 0.90
     s._descent_opening = lambda head, table_z, centre_xy, neck_width_m: 0.15
     centred = np.array([0.01, -0.0587, 1.0])  # where the centring found the opening
     trial = SimpleNamespace(
@@ -679,3 +679,20 @@ def test_the_pull_opens_wider_only_where_the_hands_would_not_get_down_otherwise(
     s.pull_stretch_max, s.floor_pull_m = 1.20, 0.05  # none reaches: the one that gets lowest
     low = s._pull_opening(big, z, big.xy_m, a)
     assert low == pytest.approx(1.20 * a)
+
+
+def test_the_descent_goes_no_lower_than_its_bound_under_the_cut_off_the_heads_axis():
+    """Off the axis the hands clear the head down to the table; the descent stops
+    ``descent_below_cut_m`` under the cut. On the axis the hands' own floor is higher."""
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+
+    s, z = _without_floor_steps(), 0.60
+    head = HeadPlacementCfg(HeadCfg("sh", 0.4175), crown_height_m=0.38)
+    cut = head.planes(z)["cut"]
+    aside = (head.xy_m[0], head.xy_m[1] + 0.045)  # the free-area rule's 4.4 cm of that trial
+    assert s._lowest(head, z, aside, 0.139) == pytest.approx(z, abs=0.006)  # down to the table
+    assert s._descent_floor(head, z, aside, 0.139) == pytest.approx(cut - s.descent_below_cut_m)
+    narrow = 0.90 * 0.154  # on the axis, a formation whose hands stop above the bound
+    assert s._descent_floor(head, z, head.xy_m, narrow) == s._lowest(head, z, head.xy_m, narrow)
+    assert s._lowest(head, z, head.xy_m, narrow) > cut - s.descent_below_cut_m

@@ -228,6 +228,12 @@ class StrategyDressing(Strategy):
     the hands pass beside the head lower down, and goes down to this far below the head's cut
     plane before letting go, pulling the collar past the head's lower half [m]; 0: lets go at
     the floor."""
+    descent_below_cut_m = 0.05
+    """The descent goes no lower than this below the head's cut plane [m]. Off the head's
+    axis the hands clear it all the way down; before this bound (2026-12-24) such a descent went
+    to the table top beside the head, 30 cm under its cut on the ``pedestals`` layout, and the
+    release from there brought an arm to the head's stand (measured: [sh] pg2, seed 0,
+    trial 1)."""
     pull_stretch_max = 1.05
     """The pull opens to ``stretch`` times the neck width, or, where the hands would not get
     down to the pull's depth so (the big head), to the narrowest formation up to this many
@@ -440,7 +446,7 @@ class StrategyDressing(Strategy):
         centre = np.array(centre, dtype=float)
         shirt = trial.knowledge.garment()
         opening = self._descent_opening(head, table_z, centre[:2], shirt.neck_width_m)
-        floor = self._lowest(head, table_z, centre[:2], opening)
+        floor = self._descent_floor(head, table_z, centre[:2], opening)
         trial.episode.event("descent", opening_m=opening, floor_m=floor)
         while centre[2] > floor + 1e-6:
             if self._too_strong(trial):
@@ -535,6 +541,12 @@ class StrategyDressing(Strategy):
         if self.sweep_after_pull and not self._sweep(trial, centre, wide):
             return False
         return self._twist(trial, centre, wide)
+
+    def _descent_floor(self, head, table_z: float, centre_xy, opening: float) -> float:
+        """The descent's lowest tool height: as low as the hands clear the head, but no lower
+        than ``descent_below_cut_m`` under its cut plane [m]."""
+        cut = head.planes(table_z)["cut"]
+        return max(self._lowest(head, table_z, centre_xy, opening), cut - self.descent_below_cut_m)
 
     def _pull_opening(self, head, table_z: float, centre_xy, neck_width_m: float) -> float:
         """The pull's formation: ``stretch`` times the neck width, wider where needed [m].
