@@ -543,8 +543,11 @@ class StrategyDressing(Strategy):
         return self._twist(trial, centre, wide)
 
     def _descent_floor(self, head, table_z: float, centre_xy, opening: float) -> float:
-        """The descent's lowest tool height: as low as the hands clear the head, but no lower
-        than ``descent_below_cut_m`` under its cut plane [m]."""
+        """The descent's lowest tool height [m].
+
+        As low as the hands clear the head, but no lower than ``descent_below_cut_m`` under
+        its cut plane.
+        """
         cut = head.planes(table_z)["cut"]
         return max(self._lowest(head, table_z, centre_xy, opening), cut - self.descent_below_cut_m)
 
