@@ -88,7 +88,7 @@ def main() -> None:
     ap.add_argument("--pull-open", type=float, default=None, metavar="F",
                     help="StrategyDressing.pull_stretch_max: the pull may open the formation up "
                     "to F times the neck width where the hands would not get down otherwise "
-                    "(default 1.05: no wider)")  # fmt: skip
+                    "(default: the baseline's 1.40; 1.05: no wider)")  # fmt: skip
     ap.add_argument("--twist", type=float, default=0.0, metavar="RAD",
                     help="StrategyDressing.floor_twist_rad (default 0: off)")  # fmt: skip
     ap.add_argument("--jersey-stretch", type=float, default=None, metavar="N_PER_M",

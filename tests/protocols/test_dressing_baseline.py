@@ -15,7 +15,7 @@ def _without_floor_steps():
 
     s = StrategyDressing()
     s.floor_pull_m = s.floor_sweep_m = s.floor_twist_rad = 0.0
-    s.sweep_after_pull = False
+    s.sweep_after_pull, s.pull_stretch_max = False, s.stretch
     return s
 
 
@@ -251,11 +251,13 @@ def test_the_floor_sweep_steps_to_each_side_and_back_at_the_floor_clear_of_the_h
             assert _hands_clear(s, head, e[1], e[2])  # off the axis, the hands are farther away
 
 
-@pytest.mark.parametrize("size", ["sh", "bh"])
-def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the_head(size):
+@pytest.mark.parametrize(("size", "widest"), [("sh", 1.05), ("bh", 1.05), ("bh", 1.40)])
+def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the_head(size, widest):
     """Small head: from the floor the team opens to 1.05 A at the same height, then goes down in
     2 cm steps to the pull depth below the cut, every pose clear of the head. Big head: the
-    opened hands do not clear it below the floor, so the team stays and says so."""
+    hands opened to 1.05 A do not clear it below the floor, so the team stays and says so;
+    allowed up to 1.40 A (``pull_stretch_max``) they open wider and go down as round the small
+    one."""
     from types import SimpleNamespace
 
     from clothlab.cloth.tshirt import get_tshirt
@@ -265,7 +267,7 @@ def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the
     shirt = get_tshirt("hm-s")
     head = HeadPlacementCfg(head=HeadCfg(size=size, neck_length_m=shirt.neck_length_m))
     s = _without_floor_steps()
-    s.wiggle_m, s.floor_pull_m = 0.0, 0.05
+    s.wiggle_m, s.floor_pull_m, s.pull_stretch_max = 0.0, 0.05, widest
     goes, events = [], []
     s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
     s._too_strong = lambda trial: False
@@ -282,9 +284,12 @@ def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the
     descent = next(d for kind, d in events if kind == "descent")
     cut = head.planes(0.73)["cut"]
     wide = s.stretch * shirt.neck_width_m
-    if size == "bh":
+    if size == "bh" and widest == s.stretch:
         assert pull[0]["skipped"] and goes[-1][0][2] == pytest.approx(descent["floor_m"])
         return
+    if size == "bh":
+        wide = pull[0]["opening_m"]
+        assert 1.2 * shirt.neck_width_m < wide < widest * shirt.neck_width_m
     assert not pull[0]["skipped"] and pull[0]["z_m"] == pytest.approx(cut - 0.05)
     i = next(k for k, (_, opening) in enumerate(goes) if opening == pytest.approx(wide))
     opened, down = goes[i], goes[i + 1 :]
@@ -668,7 +673,8 @@ def test_the_pull_opens_wider_only_where_the_hands_would_not_get_down_otherwise(
     s, a, z = _without_floor_steps(), 0.154, 0.60
     s.floor_pull_m = 0.05
     small, big = (HeadPlacementCfg(HeadCfg(k, 0.4175), crown_height_m=0.38) for k in ("sh", "bh"))
-    assert s._pull_opening(big, z, big.xy_m, a) == pytest.approx(s.stretch * a)  # default: off
+    assert type(s).pull_stretch_max == 1.40  # the baseline's default; the helper turns it off
+    assert s._pull_opening(big, z, big.xy_m, a) == pytest.approx(s.stretch * a)
     s.pull_stretch_max = 1.40
     assert s._pull_opening(small, z, small.xy_m, a) == pytest.approx(s.stretch * a)
     wide = s._pull_opening(big, z, big.xy_m, a)

@@ -234,10 +234,13 @@ class StrategyDressing(Strategy):
     to the table top beside the head, 30 cm under its cut on the ``pedestals`` layout, and the
     release from there brought an arm to the head's stand (measured: [sh] pg2, seed 0,
     trial 1)."""
-    pull_stretch_max = 1.05
+    pull_stretch_max = 1.40
     """The pull opens to ``stretch`` times the neck width, or, where the hands would not get
     down to the pull's depth so (the big head), to the narrowest formation up to this many
-    times it that does (or gets lowest) [-]; equal to ``stretch``: no wider."""
+    times it that does (or gets lowest) [-]; equal to ``stretch``: no wider. (Measured, [bh]
+    pg2 trial 1 of seed 0's run on the ``pedestals`` layout: held 1.05 A apart the hands stopped
+    9 cm above the cut and the collar stayed on the crown; opened to 1.28 A the pull took it
+    2 cm under the cut, round the head's axis.)"""
     flat_pinch_height_m = 0.004
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
