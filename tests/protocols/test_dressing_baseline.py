@@ -702,3 +702,39 @@ def test_the_descent_goes_no_lower_than_its_bound_under_the_cut_off_the_heads_ax
     narrow = 0.90 * 0.154  # on the axis, a formation whose hands stop above the bound
     assert s._descent_floor(head, z, head.xy_m, narrow) == s._lowest(head, z, head.xy_m, narrow)
     assert s._lowest(head, z, head.xy_m, narrow) > cut - s.descent_below_cut_m
+
+
+@pytest.mark.parametrize("step", ["sweep", "twist"])
+def test_off_the_axis_the_floor_steps_stop_where_a_hand_would_meet_the_head(step):
+    """A team 4.4 cm off the axis, 5 cm under the small head's cut (where the free-area rule
+    left it in a measured trial): the sweep towards the axis and the twist go only as far as
+    both hands stay ``clearance_m`` from the head, and say so."""
+    from types import SimpleNamespace
+
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+
+    s, z = _without_floor_steps(), 0.60
+    s.floor_sweep_m, s.floor_twist_rad = (0.05, 0.0) if step == "sweep" else (0.0, 0.25)
+    head = HeadPlacementCfg(HeadCfg("sh", 0.4175), crown_height_m=0.38)
+    centre = np.array([head.xy_m[0], head.xy_m[1] + 0.044, head.planes(z)["cut"] - 0.05])
+    opening = 0.139
+    assert s._hand_gap(head, z, centre, opening, 0.0) >= s.clearance_m  # where it stands
+    poses, events = [], []
+    s._go = lambda trial, c, o, yaw: poses.append((np.array(c, float), o, yaw))
+    s._too_strong = lambda trial: False
+    trial = SimpleNamespace(episode=SimpleNamespace(
+        event=lambda kind, **d: events.append((kind, d)), wait=lambda t: None))  # fmt: skip
+    run = s._sweep if step == "sweep" else s._twist
+    assert run(trial, head, z, centre, opening)
+    assert any(kind == "floor_step_limited" for kind, _ in events)
+    for c, o, yaw in poses:
+        assert s._hand_gap(head, z, c, o, yaw) >= s.clearance_m
+    if step == "sweep":  # it went the free way in full, and towards the axis not all the way
+        ys = [c[1] - centre[1] for c, _, _ in poses]
+        assert max(ys) == pytest.approx(0.05) and min(ys) > -0.05 + 1e-9
+    # unchecked, the same steps would have reached the head
+    toward = centre + np.array([0.0, -0.05, 0.0])
+    gaps = [s._hand_gap(head, z, toward, opening, 0.0), s._hand_gap(head, z, centre, opening, 0.25),
+            s._hand_gap(head, z, centre, opening, -0.25)]  # fmt: skip
+    assert min(gaps) < s.clearance_m

@@ -353,20 +353,27 @@ class StrategyDressing(Strategy):
 
     def _lowest(self, head, table_z: float, centre_xy, opening: float) -> float:
         """The lowest tool height at which neither hand comes within ``clearance_m`` of the head."""
-        from clothlab.platform.head_scene import head_distance
-
         crown = head.planes(table_z)["crown"]
         zs = np.arange(crown + 0.10, table_z, -0.005)
-        lean = HAND_CAPSULE_OFFSET_M * np.array([np.sin(self.tilt_rad), 0.0, np.cos(self.tilt_rad)])
         for z in zs:
-            for side in (-1.0, 1.0):
-                tcp = np.array([centre_xy[0] + 0.5 * side * opening, centre_xy[1], z])
-                capsule = tcp + lean * [side, 1.0, 1.0]
-                d_hand = head_distance(head, table_z, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
-                d_tip = head_distance(head, table_z, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
-                if min(d_hand, d_tip) < self.clearance_m:
-                    return float(z + 0.005)
+            if self._hand_gap(head, table_z, (*centre_xy, z), opening, 0.0) < self.clearance_m:
+                return float(z + 0.005)
         return float(zs[-1])
+
+    def _hand_gap(self, head, table_z: float, centre, opening: float, yaw: float) -> float:
+        """The smallest distance of either hand (finger tips, hand body) from the head [m]."""
+        from clothlab.platform.head_scene import head_distance
+
+        axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        gap = np.inf
+        for side in (-1.0, 1.0):
+            tcp = np.asarray(centre, dtype=float) + 0.5 * side * opening * axis
+            lean = side * np.sin(self.tilt_rad) * axis + np.array([0, 0, np.cos(self.tilt_rad)])
+            capsule = tcp + HAND_CAPSULE_OFFSET_M * lean
+            d_hand = head_distance(head, table_z, capsule[None])[0][0] - HAND_CAPSULE_RADIUS_M
+            d_tip = head_distance(head, table_z, tcp[None])[0][0] - FINGER_HALF_WIDTH_M
+            gap = min(gap, d_hand, d_tip)
+        return float(gap)
 
     def _attempt(self, trial: TrialRun, head, table_z: float, hover: float, rng) -> bool:
         """One attempt from the pre-position; True when the team got down past the head."""
@@ -460,54 +467,72 @@ class StrategyDressing(Strategy):
             wiggle = np.array([0.0, rng.normal(0.0, self.wiggle_m), 0.0])
             self._go(trial, centre + wiggle, opening, yaw)
         late = self.sweep_after_pull and self.floor_pull_m > 0.0  # then _pull_down sweeps
-        if not late and not self._sweep(trial, centre, opening):
+        if not late and not self._sweep(trial, head, table_z, centre, opening):
             return False
         if self.floor_pull_m > 0.0:
             return self._pull_down(trial, head, table_z, centre, shirt.neck_width_m, opening)
-        return self._twist(trial, centre, opening)
+        return self._twist(trial, head, table_z, centre, opening)
 
-    def _twist(self, trial: TrialRun, centre, opening: float) -> bool:
-        """The twist where the team stands (``floor_twist_rad``); False if a force restarts."""
+    def _twist(self, trial: TrialRun, head, table_z: float, centre, opening: float) -> bool:
+        """The twist where the team stands (``floor_twist_rad``); False if a force restarts.
+
+        Each way it turns only as far as the hands stay ``clearance_m`` from the head.
+        """
         if self.floor_twist_rad <= 0.0:
             return True
         trial.episode.event("floor_twist", twist_rad=self.floor_twist_rad, z_m=float(centre[2]))
         turn = self.floor_twist_rad
-        return self._stepped(trial, (turn, -turn, 0.0), self.twist_step_rad,
-                             lambda yaw: self._go(trial, centre, opening, yaw))  # fmt: skip
+        return self._stepped(
+            trial, (turn, -turn, 0.0), self.twist_step_rad,
+            lambda yaw: self._go(trial, centre, opening, yaw),
+            lambda yaw: self._hand_gap(head, table_z, centre, opening, yaw) >= self.clearance_m,
+        )  # fmt: skip
 
-    def _sweep(self, trial: TrialRun, centre, opening: float) -> bool:
+    def _sweep(self, trial: TrialRun, head, table_z: float, centre, opening: float) -> bool:
         """The sweep where the team stands: to −y, to +y, back; False if a force restarts.
 
-        Off the axis the hands are farther from the head (it is round), so a pose clear of the
-        head stays clear. Nothing happens without a ``floor_sweep_m``.
+        Each way it goes only as far as the hands stay ``clearance_m`` from the head: from a
+        team on the head's axis that is all the way (the head is round), but from one off it,
+        low beside the head, a sweep across the axis would bring a hand into it (measured: the
+        left hand at the stand, [sh] pg2 seed-0 trial 1, the team 4.4 cm off the axis, 5 cm
+        under the cut). Nothing happens without a ``floor_sweep_m``.
         """
         if self.floor_sweep_m <= 0.0:
             return True
         trial.episode.event("floor_sweep", sweep_m=self.floor_sweep_m, z_m=float(centre[2]))
 
+        def at(y: float) -> np.ndarray:
+            return centre + np.array([0.0, y, 0.0])
+
         # in steps of at most sweep_step_m: one joint-space move across the head can bring an arm
         # into it (measured: 8 cm each way, one move from -y to +y)
-        def go(y: float) -> None:
-            self._go(trial, centre + np.array([0.0, y, 0.0]), opening, 0.0)
-
         side = self.floor_sweep_m
-        return self._stepped(trial, (-side, side, 0.0), self.sweep_step_m, go)
+        return self._stepped(
+            trial, (-side, side, 0.0), self.sweep_step_m,
+            lambda y: self._go(trial, at(y), opening, 0.0),
+            lambda y: self._hand_gap(head, table_z, at(y), opening, 0.0) >= self.clearance_m,
+        )  # fmt: skip
 
-    def _stepped(self, trial: TrialRun, ends, step: float, go) -> bool:
+    def _stepped(self, trial: TrialRun, ends, step: float, go, clear=None) -> bool:
         """From 0 through each of ``ends`` in turn, ``go(v)`` in increments of at most ``step``.
 
-        Pauses ``step_s`` at each end; False as soon as a force restarts the attempt.
+        Towards each end it stops at the last ``v`` for which ``clear(v)`` holds, if any fails
+        (an event ``floor_step_limited`` says where). Pauses ``step_s`` at each end; False as
+        soon as a force restarts the attempt.
         """
         at = 0.0
         for end in ends:
             n = max(1, int(np.ceil(abs(end - at) / step - 1e-9)))
             for v in np.linspace(at, end, n + 1)[1:]:
+                if clear is not None and not clear(float(v)):
+                    trial.episode.event("floor_step_limited", towards=float(end), at=at)
+                    break
                 if self._too_strong(trial):
                     trial.episode.event("dressing_restart", reason="force")
                     return False
                 go(float(v))
+                at = float(v)
             trial.episode.wait(self.step_s)
-            at = end
         return True
 
     def _pull_down(
@@ -529,9 +554,9 @@ class StrategyDressing(Strategy):
                      self._lowest(head, table_z, centre[:2], wide))  # fmt: skip
         if target >= centre[2] - 1e-6:
             trial.episode.event("floor_pull", opening_m=wide, z_m=float(centre[2]), skipped=True)
-            if self.sweep_after_pull and not self._sweep(trial, centre, opening):
+            if self.sweep_after_pull and not self._sweep(trial, head, table_z, centre, opening):
                 return False
-            return self._twist(trial, centre, opening)
+            return self._twist(trial, head, table_z, centre, opening)
         trial.episode.event("floor_pull", opening_m=wide, z_m=float(target), skipped=False)
         self._go(trial, centre, wide, 0.0)
         while centre[2] > target + 1e-6:
@@ -541,9 +566,9 @@ class StrategyDressing(Strategy):
             centre[2] = max(centre[2] - 0.02, target)
             self._go(trial, centre, wide, 0.0)
         trial.episode.wait(self.step_s)
-        if self.sweep_after_pull and not self._sweep(trial, centre, wide):
+        if self.sweep_after_pull and not self._sweep(trial, head, table_z, centre, wide):
             return False
-        return self._twist(trial, centre, wide)
+        return self._twist(trial, head, table_z, centre, wide)
 
     def _descent_floor(self, head, table_z: float, centre_xy, opening: float) -> float:
         """The descent's lowest tool height [m].
