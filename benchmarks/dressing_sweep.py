@@ -61,6 +61,8 @@ def _soften_jersey(stiffness_n_m: float) -> None:
 
 def main() -> None:
     """Parse, run the trial, print."""
+    from clothlab.protocols.dressing_layout import DRESSING_LAYOUTS, as_written
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", type=Path, required=True, help="a dressing run folder (run.json)")
     ap.add_argument("--trial", type=int, required=True, help="which of its trials")
@@ -97,8 +99,8 @@ def main() -> None:
     ap.add_argument("--collar-stretch", type=float, default=None, metavar="N_PER_M",
                     help="RunCfg.collar_stretch_n_m: a neckband of this stiffness, 0 for none "
                     "(default: the run's; a run from before 2026-12-24 had none)")  # fmt: skip
-    ap.add_argument("--layout", default=None,
-                    help="RunCfg.layout, pedestals or table (default: the run's; a run from "
+    ap.add_argument("--layout", default=None, choices=tuple(DRESSING_LAYOUTS),
+                    help="RunCfg.layout (default: the run's; a run from "
                     "before 2026-12-24 was made on the table layout)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
@@ -136,9 +138,8 @@ def main() -> None:
         StrategyDressing.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
     if "layout" not in config:  # written before Task 3's layouts: what its keys meant then
-        config["layout"] = "table"
-        config["collar_stretch_n_m"] = config.get("collar_stretch_n_m") or 0.0
         StrategyDressing.centre_range_m = 0.03
+    config["layout"], config["collar_stretch_n_m"] = as_written(config)
     if a.collar_stretch is not None:
         config["collar_stretch_n_m"] = a.collar_stretch
     if a.layout is not None:

@@ -44,11 +44,12 @@ def main() -> None:
 
         rec = read_recording(a.rec)
         m = rec.meta
-        # a recording from before 2026-12-24 has no layout: the table layout, no neckband
+        from clothlab.protocols.dressing_layout import as_written
+
+        layout, collar = as_written(m)
         cfg = RunCfg(task=m["task"], start=m["start"], object_name=m["object"],
                      strategy=m["strategy"], trials=1, preset=m["preset"],
-                     head=m["head_size"], layout=m.get("layout", "table"),
-                     collar_stretch_n_m=m.get("collar_stretch_n_m") or 0.0)  # fmt: skip
+                     head=m["head_size"], layout=layout, collar_stretch_n_m=collar)  # fmt: skip
     strategy = get_strategy(cfg.strategy)()
     scene = trial_scene(cfg, strategy.team)
     table_z = scene.table.height_m

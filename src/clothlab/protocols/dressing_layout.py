@@ -71,6 +71,15 @@ DRESSING_LAYOUTS: dict[str, DressingLayoutCfg] = {
 DEFAULT_LAYOUT = "pedestals"
 
 
+def as_written(record: dict) -> tuple[str, float]:
+    """The layout and neckband [N/m, 0: none] of a run's config or a recording's metadata.
+
+    One written before 2026-12-24 has no ``layout``: it was made on ``table``, and its
+    ``collar_stretch_n_m`` of None meant no band.
+    """
+    return record.get("layout") or "table", float(record.get("collar_stretch_n_m") or 0.0)
+
+
 def get_dressing_layout(name: str) -> DressingLayoutCfg:
     """A registered layout by name (a clear error for an unknown one)."""
     return lookup(DRESSING_LAYOUTS, name, "dressing layout")

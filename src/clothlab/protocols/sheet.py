@@ -48,10 +48,10 @@ ROTATION_NOTE = (
 
 def dressing_scene_note(config: dict[str, Any]) -> str:
     """Task 3: the run's layout and neckband, as a report note (a run's ``config``)."""
-    from clothlab.protocols.dressing_layout import get_dressing_layout
+    from clothlab.protocols.dressing_layout import as_written, get_dressing_layout
 
-    layout = get_dressing_layout(config.get("layout") or "table")  # a run from before layouts
-    collar = config.get("collar_stretch_n_m")
+    name, collar = as_written(config)
+    layout = get_dressing_layout(name)
     band = f"a {collar:g} N/m rib-knit neckband" if collar else "no neckband (body jersey)"
     return (
         f"Scene layout '{layout.name}': {layout.description}. T-shirt: {band}. "
