@@ -738,3 +738,14 @@ def test_off_the_axis_the_floor_steps_stop_where_a_hand_would_meet_the_head(step
     gaps = [s._hand_gap(head, z, toward, opening, 0.0), s._hand_gap(head, z, centre, opening, 0.25),
             s._hand_gap(head, z, centre, opening, -0.25)]  # fmt: skip
     assert min(gaps) < s.clearance_m
+
+
+def test_the_camera_baseline_is_the_baseline_with_the_cloth_centroid_steering():
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.strategies import get_strategy
+
+    camera = get_strategy("dressing-camera")
+    assert issubclass(camera, StrategyDressing)
+    assert (StrategyDressing.steer_by, camera.steer_by) == ("free_area", "cloth_centroid")
+    own = {k for k in vars(camera) if not k.startswith("_")}
+    assert own == {"name", "description", "steer_by"}  # everything else is the baseline's

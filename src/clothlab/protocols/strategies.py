@@ -13,11 +13,18 @@ from clothlab.registry import lookup
 
 def _builtin() -> dict[str, type]:
     from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.baselines.dressing_camera import StrategyDressingCamera
     from clothlab.protocols.baselines.idle import StrategyIdle
     from clothlab.protocols.baselines.tablecloth_spread import StrategyTableclothSpread
     from clothlab.protocols.baselines.towel_fold import StrategyTowelFold
 
-    builtin = (StrategyTableclothSpread, StrategyTowelFold, StrategyDressing, StrategyIdle)
+    builtin = (
+        StrategyTableclothSpread,
+        StrategyTowelFold,
+        StrategyDressing,
+        StrategyDressingCamera,
+        StrategyIdle,
+    )
     return {s.name: s for s in builtin}
 
 
