@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Waits WAIT seconds (default 300), then copies the runs of run_dressing_cpu.sh (/tmp/runs) to
+# $OUT without videos and recordings: run.json, finished trials' results and pictures, sheets.
+set -u
+L=$OUT/log.txt; t0=$(date +%s)
+log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
+end=$(( t0 + ${WAIT:-300} ))
+while [ $(date +%s) -lt $end ]; do
+  sleep 20
+  pgrep -f "protocol run dressing" >/dev/null || break
+done
+log "$(pgrep -fc 'clothlab.cli.main protocol run') run processes; load $(cut -d' ' -f1-3 /proc/loadavg)"
+for f in /tmp/runs/*.log; do log "$(basename $f): $(grep -v '^Warp' $f | tail -2 | tr '\n' ' ')"; done
+mkdir -p $OUT/runs && (cd /tmp/runs && find . \( -name "*.json" -o -name "*.md" -o -name "*.csv" \
+  -o -name "*.xlsx" -o -name "*.log" -o -name "*.png" \) -size -2M | tar -cf - -T - | tar -C $OUT/runs -xf -)
+log "copied $(find $OUT/runs -name result.json | wc -l) finished trials"

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Five-trial Task 3 runs on the lent machine's CPU cores (issue 5): one process per trial.
+# A dressing trial takes 10-60 min on one core, so the runs are started in their own process
+# session (they outlive this call while the machine stays held) and later calls of
+# collect_dressing_cpu.sh copy the finished trials back. Installs the robot stack carried in five
+# earlier calls (prepare_trials.sh) plus .gpu/t6, as run_trials.sh does.
+#   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd ..."  STRATEGY:HEAD:START each, 5 workers each
+#   WAIT=S  seconds to wait (collecting) before this call returns
+set -u
+export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
+REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
+log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
+mkdir -p $HOME/wp && cp .gpu/t6/* $HOME/wp/ && cd $HOME/wp || exit 1
+cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
+python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
+P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+tar -C $P -xzf dm_control.tgz && mkdir -p $P/cmeel.prefix && tar -C $P/cmeel.prefix -xzf panda.tgz
+# the code as it was at the launch: later calls replace the working tree's copy
+rm -rf /tmp/cl && mkdir -p /tmp/cl /tmp/runs && cp -r $REPO/src /tmp/cl/ && cd /tmp/cl
+log "installed; $(nproc) cores"
+python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
+for spec in ${RUNS}; do
+  IFS=: read -r strategy head start <<< "$spec"
+  name=$strategy-$head-$start
+  PYTHONPATH=/tmp/cl/src setsid nohup python3 -m clothlab.cli.main protocol run dressing \
+    --strategy $strategy --head $head --start $start --trials 5 --workers ${WORKERS:-5} --quiet \
+    --out /tmp/runs/$name > /tmp/runs/$name.log 2>&1 < /dev/null &
+  log "started $name"
+done
+cd $REPO && WAIT=${WAIT:-300} bash benchmarks/gpu/collect_dressing_cpu.sh
