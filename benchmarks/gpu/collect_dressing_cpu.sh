@@ -11,6 +11,7 @@ while [ $(date +%s) -lt $end ]; do
 done
 log "$(pgrep -fc 'clothlab.cli.main protocol run') run processes; load $(cut -d' ' -f1-3 /proc/loadavg)"
 for f in /tmp/runs/*.log; do log "$(basename $f): $(grep -v '^Warp' $f | tail -2 | tr '\n' ' ')"; done
-mkdir -p $OUT/runs && (cd /tmp/runs && find . \( -name "*.json" -o -name "*.md" -o -name "*.csv" \
-  -o -name "*.xlsx" -o -name "*.log" -o -name "*.png" \) -size -2M | tar -cf - -T - | tar -C $OUT/runs -xf -)
-log "copied $(find $OUT/runs -name result.json | wc -l) finished trials"
+log "$(ps -eo comm | grep -c python) python processes"
+(cd /tmp/runs && find . \( -name "*.json" -o -name "*.md" -o -name "*.csv" -o -name "*.xlsx" \
+  -o -name "*.log" -o -name "*.png" \) -size -2M | tar -czf $OUT/runs.tgz -T -)
+log "packed $(tar -tzf $OUT/runs.tgz | grep -c result.json) finished trials"
