@@ -24,6 +24,8 @@ DRESSING_BASE_Z_M = 0.73
 """World height of the dressing team's robot bases [m] (``panda-pair-dressing``)."""
 CROWN_ABOVE_BASES_M = 0.25
 """The head's crown above the robots' bases, in every layout [m]."""
+DRESSING_TABLE_SIZE_M = (1.40, 1.20)
+"""Length and width of Task 3's table top, in every layout [m]."""
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,13 @@ class DressingLayoutCfg:
     def pedestal_height_m(self) -> float:
         """Height of the pedestals under the robots' bases [m] (0: on the table)."""
         return round(max(0.0, DRESSING_BASE_Z_M - self.table_height_m), 6)
+
+    def table(self):
+        """The scene's table (a :class:`~clothlab.platform.table.TableCfg`)."""
+        from clothlab.platform.table import TableCfg
+
+        length, width = DRESSING_TABLE_SIZE_M
+        return TableCfg(length, width, self.table_height_m, enforce_protocol_ranges=False)
 
 
 DRESSING_LAYOUTS: dict[str, DressingLayoutCfg] = {

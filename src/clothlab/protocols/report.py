@@ -30,8 +30,12 @@ def _trial_results(out: Path, trials: int, rejudge: bool) -> list[TrialResult]:
     return results
 
 
-def _recorded_table(out: Path, trials: list[TrialResult]):
-    """The table the trials ran on, from the first recording (the default one if none)."""
+def _recorded_table(out: Path, trials: list[TrialResult], cfg: dict[str, Any]):
+    """The table the trials ran on, from the first recording.
+
+    With no recording (no trial yet, or the recordings left behind when the run was copied),
+    the table of the run's config: Task 3's layout's, or the protocol's default one.
+    """
     from clothlab.platform.recording import read_recording
     from clothlab.platform.table import TableCfg
     from clothlab.protocols.runner import trial_dir
@@ -40,6 +44,10 @@ def _recorded_table(out: Path, trials: list[TrialResult]):
         path = trial_dir(out, t.trial) / "recording.h5"
         if path.exists():
             return TableCfg(**read_recording(path).meta["table"])
+    if cfg["task"] == "dressing":
+        from clothlab.protocols.dressing_layout import as_written, get_dressing_layout
+
+        return get_dressing_layout(as_written(cfg)[0]).table()
     return TableCfg()
 
 
@@ -69,7 +77,7 @@ def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
     obj = resolve_cloth(cfg["object_name"], None if measures is None else tuple(measures))
     strategy = get_strategy(cfg["strategy"])
     trials = _trial_results(out, int(cfg["trials"]), rejudge)
-    table = _recorded_table(out, trials)
+    table = _recorded_table(out, trials, cfg)
     return build_sheet(
         spec,
         object_name=cfg["object_name"],

@@ -173,15 +173,13 @@ def trial_scene(cfg: RunCfg, team: str):
         from clothlab.cloth.catalog import head_neck_length_m
         from clothlab.platform.head import HeadCfg
         from clothlab.platform.head_scene import HeadPlacementCfg
-        from clothlab.platform.table import TableCfg
         from clothlab.protocols.dressing_layout import get_dressing_layout
 
         # the head is made for the shirt: L_n is its simulated ring's (or a custom shirt's given)
         head = HeadCfg(cfg.head, round(head_neck_length_m(obj), 4))
         layout = get_dressing_layout(cfg.layout)
-        table = TableCfg(1.40, 1.20, layout.table_height_m, enforce_protocol_ranges=False)
         extra = {"head": HeadPlacementCfg(head, crown_height_m=layout.crown_height_m),
-                 "table": table}  # fmt: skip
+                 "table": layout.table()}  # fmt: skip
     return SceneCfg(
         cloth=obj,
         resolution=get_resolution(cfg.preset),
