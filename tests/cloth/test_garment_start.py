@@ -60,3 +60,64 @@ def test_hanging_and_held_open_layouts_keep_the_panels_apart(mesh):
     apart = q[mesh.vertex("collar_back"), 1] - q[mesh.vertex("collar_front"), 1]
     assert apart == pytest.approx(0.14 + layer_gap_m(T), abs=0.01)
     assert q[:, 2].min() == pytest.approx(top[2] - np.ptp(mesh.rest_uv[:, 1]))
+
+
+def test_a_garment_settles_with_self_contact_in_every_lying_start():
+    from clothlab.cloth.settle import needs_self_contact
+    from clothlab.cloth.start import get_start
+    from clothlab.platform.scene import SceneCfg
+
+    shirt, towel = SceneCfg(cloth=get_tshirt("hm-s")), SceneCfg()
+    lying = {"ft": True, "fd": True, "cr": True, "pg1": False, "pg2": False}
+    for code, needs in lying.items():
+        assert needs_self_contact(get_start(code), shirt) is needs, code
+        assert needs_self_contact(get_start(code), towel) is get_start(code).self_contact, code
+    assert not get_start("ft").self_contact  # a single layer lies flat without it
+
+
+@pytest.fixture(scope="module")
+def settled_ft():
+    """The dressing ft start as a trial settles it (coarse ``hm-s``, seed 5; a few seconds)."""
+    import dataclasses
+
+    from clothlab.protocols.runner import RunCfg, trial_scene
+    from clothlab.protocols.setup import trial_start
+
+    cfg = RunCfg(task="dressing", start="ft", object_name="hm-s", strategy="dressing", head="sh")
+    scene = dataclasses.replace(trial_scene(cfg, "panda-pair-dressing"), team=None)
+    mesh, pos, _ = trial_start(scene, "ft", 5, None)
+    return scene, mesh, pos
+
+
+def test_the_settled_flat_shirt_keeps_its_panels_apart(settled_ft):
+    """Settled without self-contact the panels had passed through each other and lay
+    coincident (front − back 0.0 mm at every vertex, 39 % of them below)."""
+    from scipy.spatial import cKDTree
+
+    scene, mesh, pos = settled_ft
+    front, back = pos[mesh.layer == 1], pos[mesh.layer == -1]
+    _, nearest = cKDTree(back[:, :2]).query(front[:, :2])
+    gap = front[:, 2] - back[nearest, 2]
+    thickness = scene.resolved_material.thickness_m
+    assert np.all(gap > 0.5 * thickness), np.percentile(gap, [0, 10, 50])
+
+
+def test_the_settled_flat_shirt_comes_off_the_table_by_its_neck_point(settled_ft):
+    """The physical check behind the panels' gap: lifted 0.3 m in 1.5 s by three vertices at
+    its right neck point, the whole shirt follows (measured 15.8 cm for the other neck point and
+    5.1 cm for the median vertex; with the coincident panels 7.0 cm and 0)."""
+    from clothlab.platform.world import ClothWorld
+
+    scene, mesh, pos = settled_ft
+    world = ClothWorld(scene, mesh, pos)
+    v, other = mesh.vertex("neck_right"), mesh.vertex("neck_left")
+    held = list(np.argsort(np.linalg.norm(pos - pos[v], axis=1))[:3])
+    world.anchor("lift", held)
+    start = world.positions()[held].copy()
+    fps = round(1.0 / world.clock.frame_dt_s)
+    for k in range(round(1.5 * fps)):
+        world.move_anchor("lift", start + np.array([0.0, 0.0, 0.30 * min(1.0, k / (1.5 * fps))]))
+        world.step_frame()
+    p = world.positions()
+    assert p[other, 2] - pos[other, 2] > 0.10
+    assert np.median(p[:, 2]) - np.median(pos[:, 2]) > 0.02

@@ -166,6 +166,22 @@ def cloth_mesh(scene: SceneCfg) -> ClothMesh:
     return rectangle_mesh(o.length_m, o.width_m, scene.resolution.cells_along_length(o.length_m))
 
 
+def needs_self_contact(config, scene: SceneCfg) -> bool:
+    """Whether settling ``scene``'s cloth in start ``config`` needs cloth–cloth contact.
+
+    What the start needs (layers on layers), and for a garment in every lying start (none of
+    its points held), whose two layers lie on each other. Laid flat (``ft``) without it, the
+    front and back panels pass through each other and settle coincident, 3 mm above the table;
+    VBD's self-contact, switched on for the trial, does not part layers that start in each
+    other (its contact handling presumes separated geometry). Measured: settled so, the shirt
+    lifted 0.3 m by its neck point stayed on the table, the held vertices pulling out a thread
+    of stretched triangles; settled with contact, its other neck point rose 16 cm
+    (``benchmarks/garment_lift.py``, docs/dressing.md).
+    """
+    garment = not isinstance(scene.cloth, ClothObjectCfg)
+    return config.self_contact or (garment and config.held_points == 0)
+
+
 def _garment_layout(start, mesh, scene, rng, cfg: StartCfg):
     from clothlab.cloth.garment_start import garment_flat, garment_folded, garment_hanging
 
@@ -262,13 +278,13 @@ def settle(
         seed: Seed of the trial's random generator.
         start_cfg: Parameters of the start procedures.
         settle_cfg: When the cloth counts as settled; what is recorded.
-        self_contact: Override cloth–cloth contact (default: what the configuration needs).
+        self_contact: Override cloth–cloth contact (default: :func:`needs_self_contact`).
         progress: Called with the simulated time [s] every watchdog check (progress bars).
     """
     config = get_start(start)
     start_cfg = start_cfg or StartCfg()
     settle_cfg = settle_cfg or SettleCfg()
-    contact = config.self_contact if self_contact is None else self_contact
+    contact = needs_self_contact(config, scene) if self_contact is None else self_contact
     if contact != scene.solver.self_contact:
         scene = dataclasses.replace(
             scene, solver=dataclasses.replace(scene.solver, self_contact=contact)
