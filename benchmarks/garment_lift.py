@@ -1,8 +1,9 @@
 """Lift a lying T-shirt by its neck point in the cloth alone: does the shirt come off the table?
 
-The measurement behind docs/dressing.md ("The flat shirt does not come off the table"): the
-dressing ft start (coarse ``hm-s`` on the dressing table), settled as a trial settles it or left
-as laid out, with ``--held`` vertices nearest the right neck point anchored and lifted
+The measurement behind docs/dressing.md ("The flat shirt did not come off the table"): the
+dressing ft start (coarse ``hm-s`` on the dressing table), settled as a trial settles it (since
+2026-12-24 with self-contact, whatever ``--no-self-contact`` says: that flag sets the lift's) or
+left as laid out, with ``--held`` vertices nearest the right neck point anchored and lifted
 ``--lift-m`` over ``--lift-s`` seconds, then held for ``--hold-s``. Prints how far the other neck
 point and the median vertex rose, and the wall time.
 
