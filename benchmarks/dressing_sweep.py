@@ -107,6 +107,7 @@ def main() -> None:
     from clothlab.platform.recording import read_recording
     from clothlab.protocols.baselines.dressing import StrategyDressing, ring_offset
     from clothlab.protocols.runner import RunCfg, run_trial, trial_dir
+    from clothlab.protocols.strategies import get_strategy
 
     if not (a.run / "run.json").is_file():
         ap.error(f"{a.run} has no run.json: not a protocol run folder")
@@ -123,33 +124,38 @@ def main() -> None:
         ap.error(f"--sweep and --pull must be at least 0, got {a.sweep} and {a.pull}")
     if config.get("tshirt_measures") is not None:
         config["tshirt_measures"] = tuple(config["tshirt_measures"])
-    StrategyDressing.floor_sweep_m, StrategyDressing.floor_pull_m = a.sweep, a.pull
-    StrategyDressing.sweep_after_pull = a.sweep_after_pull
+    # the run's own strategy (``dressing`` or a subclass such as ``dressing-camera``, whose own
+    # settings would shadow ones set on the base class)
+    strategy = get_strategy(config["strategy"])
+    if not issubclass(strategy, StrategyDressing):
+        ap.error(f"{a.run} was run with {config['strategy']!r}, not a dressing baseline")
+    strategy.floor_sweep_m, strategy.floor_pull_m = a.sweep, a.pull
+    strategy.sweep_after_pull = a.sweep_after_pull
     if not 0.0 <= a.twist <= 0.5:
         ap.error(f"--twist must be between 0 and 0.5 rad, got {a.twist}")
-    StrategyDressing.floor_twist_rad = a.twist
+    strategy.floor_twist_rad = a.twist
     if a.pull_open is not None:
         if not 1.0 <= a.pull_open <= 1.45:
             ap.error(f"--pull-open must be between 1.0 and 1.45, got {a.pull_open}")
-        StrategyDressing.pull_stretch_max = a.pull_open
+        strategy.pull_stretch_max = a.pull_open
     if a.lift is not None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")
-        StrategyDressing.release_lift_m = a.lift
+        strategy.release_lift_m = a.lift
     config["snapshot_every_s"] = a.snapshot_every
     if "layout" not in config:  # written before Task 3's layouts: what its keys meant then
-        StrategyDressing.centre_range_m = 0.03
+        strategy.centre_range_m = 0.03
     config["layout"], config["collar_stretch_n_m"] = as_written(config)
     if a.collar_stretch is not None:
         config["collar_stretch_n_m"] = a.collar_stretch
     if a.layout is not None:
         config["layout"] = a.layout
     if a.centre_range is not None:
-        StrategyDressing.centre_range_m = a.centre_range
+        strategy.centre_range_m = a.centre_range
     if a.balance is not None:
-        StrategyDressing.free_balance = a.balance
+        strategy.free_balance = a.balance
     if a.steer is not None:
-        StrategyDressing.steer_by = a.steer
+        strategy.steer_by = a.steer
     if a.table_drop:
         _drop_table(a.table_drop)
     if a.jersey_stretch is not None:

@@ -10,15 +10,21 @@ set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
 REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-mkdir -p $HOME/wp && cp .gpu/t6/* $HOME/wp/ && cd $HOME/wp || exit 1
-cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
-python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
-P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
-tar -C $P -xzf dm_control.tgz && mkdir -p $P/cmeel.prefix && tar -C $P/cmeel.prefix -xzf panda.tgz
+if pgrep -f "clothlab.cli.main protocol run" >/dev/null; then
+  log "runs are going: not started again (collect_dressing_cpu.sh collects them)"; exit 1
+fi
+if [ ! -f $HOME/wp/.installed ]; then
+  mkdir -p $HOME/wp && cp .gpu/t6/* $HOME/wp/ && cd $HOME/wp || exit 1
+  cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
+  python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
+  P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+  tar -C $P -xzf dm_control.tgz && mkdir -p $P/cmeel.prefix && tar -C $P/cmeel.prefix -xzf panda.tgz
+  touch $HOME/wp/.installed
+fi
 # the code as it was at the launch: later calls replace the working tree's copy
 rm -rf /tmp/cl && mkdir -p /tmp/cl /tmp/runs && cp -r $REPO/src /tmp/cl/ && cd /tmp/cl
-log "installed; $(nproc) cores"
-python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
+log "installed; $(OMP_NUM_THREADS= nproc) cores"
+PYTHONPATH=/tmp/cl/src python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
 for spec in ${RUNS}; do
   IFS=: read -r strategy head start <<< "$spec"
   name=$strategy-$head-$start

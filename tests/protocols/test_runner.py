@@ -167,6 +167,30 @@ def test_a_dressing_run_from_before_the_layouts_is_refused_and_other_tasks_resum
     _check_run_file(folder, towel, overwrite=False)  # resumes: no error
 
 
+def test_a_dressing_ft_run_settled_the_old_way_is_refused(tmp_path):
+    """A dressing ft run.json without ``garment_settle`` had its flat shirt settled without
+    self-contact (its panels inside each other): this code would mix the two starts. A run
+    written now carries the key and resumes; an old fd run (settled with self-contact all
+    along) resumes too."""
+    import json
+
+    from clothlab.protocols.runner import GARMENT_SETTLE, _check_run_file
+
+    cfg = RunCfg(task="dressing", start="ft", object_name="hm-s", strategy="dressing",
+                 head="sh")  # fmt: skip
+    (tmp_path / "run.json").write_text(json.dumps({"config": cfg.to_dict()}))
+    with pytest.raises(ConfigError, match=r"ft run from before 2026-12-24.*self-contact"):
+        _check_run_file(tmp_path, cfg, overwrite=False)
+    _check_run_file(tmp_path, cfg, overwrite=True)  # --overwrite starts it afresh ...
+    assert GARMENT_SETTLE in json.loads((tmp_path / "run.json").read_text())
+    _check_run_file(tmp_path, cfg, overwrite=False)  # ... and that run resumes
+    fd = dataclasses.replace(cfg, start="fd")
+    folder = tmp_path / "fd"
+    folder.mkdir()
+    (folder / "run.json").write_text(json.dumps({"config": fd.to_dict(), "seeds": {}}))
+    _check_run_file(folder, fd, overwrite=False)  # resumes: no error
+
+
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):
     import numpy as np
 

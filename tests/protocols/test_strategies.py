@@ -14,12 +14,23 @@ CASES = [
 ]
 
 
+def _cfg(strategy, task, start):
+    spec = get_protocol(task)
+    dressing = task == "dressing"  # Task 3's sub-tasks are per head; its last object is custom
+    return RunCfg(task=task, start=start, object_name="hm-s" if dressing else spec.objects[-1],
+                  strategy=strategy, trials=1, head="sh" if dressing else None)  # fmt: skip
+
+
+@pytest.mark.parametrize(("strategy", "task", "start"), CASES)
+def test_every_strategy_makes_a_valid_run_of_each_of_its_subtasks(strategy, task, start):
+    assert _cfg(strategy, task, start).strategy == strategy
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("strategy", "task", "start"), CASES)
 def test_strategy_runs_a_trial_of_each_of_its_subtasks(strategy, task, start, tmp_path):
     spec = get_protocol(task)
-    cfg = RunCfg(task=task, start=start, object_name=spec.objects[-1], strategy=strategy,
-                 trials=1)  # fmt: skip
+    cfg = _cfg(strategy, task, start)
     result = run_trial(cfg, 1, tmp_path)
     assert len(result["segments"]) == spec.folds
     existing = [spec.phases(start, i) for i in range(spec.folds)]

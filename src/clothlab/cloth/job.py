@@ -80,7 +80,9 @@ def run_job(job: SettleJob, progress: Callable[[float], None] | None = None) -> 
     from clothlab.platform.provenance import provenance
 
     wall0 = time.perf_counter()
-    result = settle(job.scene, job.start, job.seed, progress=progress)
+    # the job decided the contact (the start's need or the --self-contact override)
+    contact = job.scene.solver.self_contact
+    result = settle(job.scene, job.start, job.seed, self_contact=contact, progress=progress)
     wall = time.perf_counter() - wall0
     world = result.world
     q, v = world.positions(), world.velocities()

@@ -35,6 +35,9 @@ from clothlab.errors import ClothlabError, ConfigError
 from clothlab.validate import require_non_negative, require_positive
 
 RUN_FILE = "run.json"
+GARMENT_SETTLE = "garment_settle"
+"""A ``run.json`` key: how its garment's lying starts were settled (since 34c5530, with
+self-contact; a dressing ft run without it had its shirt's panels settled inside each other)."""
 DRESSING_COLLAR_N_M = 300.0
 """Task 3's default neckband: a rib-knit collar band at this stretch and area stiffness, a
 fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
@@ -352,7 +355,15 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
 
     path = out / RUN_FILE
     if path.exists() and not overwrite:
-        old = json.loads(path.read_text())["config"]
+        written = json.loads(path.read_text())
+        old = written["config"]
+        if cfg.task == "dressing" and cfg.start == "ft" and GARMENT_SETTLE not in written:
+            raise ConfigError(
+                f"{out} holds a dressing ft run from before 2026-12-24 (34c5530), whose flat "
+                "shirt was settled without self-contact, its panels inside each other; this "
+                "code settles it with self-contact and would mix the two starts. Use another "
+                "--out (or --overwrite)"
+            )
         if cfg.task == "dressing" and "layout" not in old:
             raise ConfigError(
                 f"{out} holds a dressing run from before 2026-12-24, made on the table layout "
@@ -376,7 +387,8 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
         if old["trials"] >= cfg.trials:
             return
     seeds = {str(k): cfg.trial_seed(k) for k in range(1, cfg.trials + 1)}
-    write_json_atomic(path, {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance()})
+    write_json_atomic(path, {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance(),
+                             GARMENT_SETTLE: "self-contact in every lying start"})  # fmt: skip
 
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
