@@ -6,7 +6,9 @@ module writes a *prepared* URDF per robot into a cache folder — mesh paths mad
 meshes converted to STL, inertias sanitized, locked joints turned into fixed joints — so nothing
 machine-specific is ever committed. The cache lives under ``$CLOTHLAB_CACHE`` (default
 ``~/.cache/clothlab``) in ``robots/``; entries are keyed by a hash of the source URDF text, the
-converter version and this code, and are regenerated whenever they are missing.
+folder it is installed in (a prepared URDF names its meshes by absolute path, so a copy made for
+another virtual environment points into that one), the converter version and this code, and
+are regenerated whenever they are missing.
 """
 
 from __future__ import annotations
@@ -97,7 +99,11 @@ def model_dir(spec: RobotSpec, variant: str) -> Path:
         spec: The robot.
         variant: What else changes the files, e.g. ``"primitive"`` or ``"mesh-visual"``.
     """
-    parts = [urdf_path(spec).read_text(), repr(spec), variant, code_fingerprint()]
+    # the install folder too: the prepared files name its meshes by absolute path, and a cache
+    # shared by two virtual environments (a deleted clone's, a recreated one) must not hand one
+    # the other's paths
+    parts = [urdf_path(spec).read_text(), str(robots_dir()), repr(spec), variant]
+    parts.append(code_fingerprint())
     proxy = PRIMITIVE_COLLISION_URDF.get(spec.urdf)
     if proxy:
         parts.append((robots_dir() / proxy).read_text())
