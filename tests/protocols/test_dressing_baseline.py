@@ -472,6 +472,7 @@ def test_the_centring_stays_within_its_range_of_the_heads_axis(reach):
     s._too_strong = lambda trial, obs=None: False
     s._free_halves = lambda obs, head, yaw: (0.0, 0.6)
     s._rim_cloth = lambda obs, head, yaw: [1.0, 0.5]
+    s._ring_offset = lambda trial, h: np.zeros(2)  # recorded, never read by this rule
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
         observe=lambda: None,
@@ -633,6 +634,8 @@ def test_the_cloth_centroid_steering_centres_the_opening_from_the_picture():
     s._retreat = lambda trial, hover: None
     s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
     s._too_strong = lambda trial, obs=None: False
+    # the simulated ring, far off to +x −y: recorded for the analysis, never steered by
+    s._ring_offset = lambda trial, h: np.array([0.5, -0.5])
     descended = []
     s._descend = lambda trial, h, table_z, centre, rng: descended.append(centre.copy()) or True
     trial, events = _centring_trial(shirt, picture)
@@ -643,6 +646,7 @@ def test_the_cloth_centroid_steering_centres_the_opening_from_the_picture():
     assert len(descended) == 1
     np.testing.assert_allclose(descended[0][1], 0.02, atol=0.0101)  # the ring over the axis
     assert steps[-1]["cloth_offset_m"] is not None and steps[-1]["head_seen"] > 0.5
+    assert all(d["ring_offset_m"] == [0.5, -0.5] for d in steps)  # the truth, for analysis
 
 
 def test_an_unknown_steering_rule_is_refused():

@@ -409,9 +409,12 @@ class StrategyDressing(Strategy):
                 return False
             left, right = self._free_halves(obs, head, yaw)
             offset, record = self._opening_offset(trial, obs, head) if guided else (None, {})
+            # the simulated ring's offset, for the analysis only: what every picture measure
+            # is judged against (only ``ring_oracle`` steers by it)
+            truth = [float(v) for v in self._ring_offset(trial, head)]
             trial.episode.event(
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
-                y_m=float(centre[1]), z_m=float(centre[2]), **record,
+                y_m=float(centre[1]), z_m=float(centre[2]), ring_offset_m=truth, **record,
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
             if guided:
                 ready = offset is not None and abs(offset) <= self.oracle_tolerance_m
@@ -630,9 +633,8 @@ class StrategyDressing(Strategy):
         head (``cloth_centroid``; None where less than ``cloth_seen_min`` of the head is seen
         or no cloth lies on it). Also what the centring event records of it.
         """
-        if self.steer_by == "ring_oracle":
-            ring = self._ring_offset(trial, head)
-            return float(ring[1]), {"ring_offset_m": [float(v) for v in ring]}
+        if self.steer_by == "ring_oracle":  # the centring event records the offset itself
+            return float(self._ring_offset(trial, head)[1]), {}
         from clothlab.protocols.baselines.vision import head_cloth_centroid
 
         cloth, seen = head_cloth_centroid(obs, head.xy_m, head.head.radius_m)
