@@ -3,7 +3,9 @@
 Closing a gripper captures the cloth vertices inside the pads' closing volume (a box in the tool
 frame: the pads' width and length, and the closing gap); if there is none, the pads close on the
 cloth surface between vertices and the nearest triangle inside the volume is held by its three
-vertices (:func:`captured_surface`). Captured vertices are held rigidly in
+vertices (:func:`captured_surface`); with ``GraspCfg.patch`` a pinch that caught one or two
+vertices holds a caught vertex's one-ring with them, so that the hold carries torque
+(:func:`pinch_patch`). Captured vertices are held rigidly in
 the tool frame (kinematic anchors that follow the hand every frame) — a pinch that does not
 creep, unlike a frictional pinch in VBD (Newton issue #3943: its friction vanishes at zero slip).
 
@@ -44,6 +46,14 @@ class GraspCfg:
     """When no vertex lies between the pads, pinch the cloth surface there: hold the three
     vertices of the triangle the pads close on (a mesh coarser than the pads has no vertex in
     most pinches; the whole triangle is then held rigidly — stiffer than a real pinch)."""
+    patch: bool = False
+    """A pinch holds an area: where the closing volume holds one or two vertices, the mesh
+    neighbours of the one nearest the tool centre point (its one-ring, about one cell round it)
+    are held with them (:func:`pinch_patch`). One held vertex is a ball joint that carries no
+    torque: a T-shirt hung from one such pinch spun about the vertical at a steady 13°/s for
+    the 16 s measured, where a real pinch's pads stop the turn; held by its one-ring it came to
+    rest within 3 s (docs/robots.md, grasping). Off by default: the score sheets of Tasks 1 and
+    2 and the textile datasets were made without it."""
 
     def __post_init__(self) -> None:
         require_positive("pad half width", self.pad_half_width_m, "m")
@@ -126,6 +136,21 @@ def captured_surface(
     dist = np.linalg.norm(closest - tool_p, axis=1)
     best = idx[np.flatnonzero(inside)[np.argmin(dist[inside])]]
     return np.asarray(faces[best], dtype=np.int64)
+
+
+def pinch_patch(inside: np.ndarray, positions: np.ndarray, faces: np.ndarray,
+                tool_p: np.ndarray) -> np.ndarray:  # fmt: skip
+    """``GraspCfg.patch``'s pinch: sorted vertex indices.
+
+    A pinch of one or two vertices gets the one-ring of the one nearest ``tool_p``; any other
+    pinch (none, or three and more) stays as it is.
+    """
+    inside = np.asarray(inside, dtype=np.int64)
+    if not 1 <= inside.size < 3:
+        return inside
+    centre = inside[np.argmin(np.linalg.norm(positions[inside] - tool_p, axis=1))]
+    ring = np.asarray(faces)[(np.asarray(faces) == centre).any(axis=1)].ravel()
+    return np.union1d(inside, ring).astype(np.int64)
 
 
 def slip_bound_n(gripper: GripperSpec, grip_force_n: float) -> float:

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from clothlab.platform.grasp import GraspCfg, captured, captured_surface, slip_bound_n, slips
+from clothlab.platform.grasp import (
+    GraspCfg,
+    captured,
+    captured_surface,
+    pinch_patch,
+    slip_bound_n,
+    slips,
+)
 from clothlab.robots.registry import get_robot
 
 
@@ -112,6 +119,8 @@ class Hand:
         if not inside.size and self.cfg.surface:
             half = 0.5 * self.spec.gripper.opening_max_m  # the open fingers straddle a sheet
             inside = captured_surface(q, self.world.mesh.faces, p, r, self.cfg, half)
+        if self.cfg.patch:  # one or two vertices: a ball joint; the pads hold an area
+            inside = pinch_patch(inside, q, self.world.mesh.faces, p)
         v = np.array([i for i in inside if i not in held], dtype=np.int64)
         if v.size:
             self._local = (q[v] - p) @ r

@@ -38,6 +38,10 @@ RUN_FILE = "run.json"
 GARMENT_SETTLE = "garment_settle"
 """A ``run.json`` key: how its garment's lying starts were settled (since 34c5530, with
 self-contact; a dressing ft run without it had its shirt's panels settled inside each other)."""
+PINCH = "pinch"
+"""A ``run.json`` key: the pinch model of its trials' hands (:func:`trial_grasp`), where the task
+has its own. A dressing run without it was made with single-vertex pinches, about which a shirt
+hung from one hand spins (a run of 2026-12-24 or earlier)."""
 DRESSING_COLLAR_N_M = 300.0
 """Task 3's default neckband: a rib-knit collar band at this stretch and area stiffness, a
 fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
@@ -136,6 +140,19 @@ class RunCfg:
     def to_dict(self) -> dict[str, Any]:
         """Plain-data form (``run.json``; tuples as lists, as JSON reads them back)."""
         return json.loads(json.dumps(dataclasses.asdict(self)))
+
+
+def trial_grasp(task: str):
+    """The pinch model of a task's hands (a :class:`~clothlab.platform.grasp.GraspCfg`).
+
+    None: each robot's pads. Task 3 (``dressing``) pinches a patch (``GraspCfg(patch=True)``):
+    its shirt hangs from one hand in pg1 and in every carry of cr, ft and fd, and a single held
+    vertex let it spin (docs/robots.md, grasping). The other tasks keep the pads' model their
+    sheets were made with.
+    """
+    from clothlab.platform.grasp import GraspCfg
+
+    return GraspCfg(patch=True) if task == "dressing" else None
 
 
 def trial_dir(out: Path, trial: int) -> Path:
@@ -243,6 +260,8 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     strategy = get_strategy(cfg.strategy)()
     obj = scene.cloth
     setup = strategy.trial_setup(cfg.start)
+    if (grasp := trial_grasp(cfg.task)) is not None:  # the task's pinch, whatever the strategy
+        setup = dataclasses.replace(setup, grasp=grasp)
     rng = np.random.default_rng(seed)
     ep, grasped = trial_episode(world, prep.positions, prep.corners, cfg.start, rng, setup)
     w = ep.world
@@ -372,6 +391,12 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
                 "continue it with other ones. Finish it with the code of its run.json's "
                 "git_revision, or use another --out (or --overwrite)"
             )
+        if trial_grasp(cfg.task) is not None and PINCH not in written:
+            raise ConfigError(
+                f"{out} holds a {cfg.task} run from 2026-12-24 or earlier, whose hands held "
+                "single vertices (a shirt hung from one hand spun about it); this code pinches "
+                "a patch and would mix the two. Use another --out (or --overwrite)"
+            )
         free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
         now = {k: v for k, v in cfg.to_dict().items() if k not in free}
         # keys added since a run was written (Task 3's) read as their defaults
@@ -387,8 +412,11 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
         if old["trials"] >= cfg.trials:
             return
     seeds = {str(k): cfg.trial_seed(k) for k in range(1, cfg.trials + 1)}
-    write_json_atomic(path, {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance(),
-                             GARMENT_SETTLE: "self-contact in every lying start"})  # fmt: skip
+    written = {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance(),
+               GARMENT_SETTLE: "self-contact in every lying start"}  # fmt: skip
+    if trial_grasp(cfg.task) is not None:
+        written[PINCH] = "patch: a pinch of one or two vertices holds a caught vertex's one-ring"
+    write_json_atomic(path, written)
 
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.errors import ClothlabError
+from clothlab.platform.grasp import GraspCfg
 from clothlab.validate import require_positive
 
 
@@ -60,6 +61,9 @@ class TrialSetupCfg:
     """Pandas: hold with the tools leaning this far towards the other hand (or, holding one
     point, the other robot) (:func:`~clothlab.robots.motion.leaning_down_pose`) [rad]; None for
     :func:`~clothlab.robots.motion.grasp_pose`."""
+    grasp: GraspCfg | None = None
+    """Every hand's pinch in the trial (the pre-grasp and every later grasp); None: each
+    robot's pads (:class:`~clothlab.platform.grasp.GraspCfg`)."""
 
     def __post_init__(self) -> None:
         require_positive("hold clearance", self.hold_clearance_m, "m")
@@ -210,7 +214,7 @@ def trial_episode(world, pos: np.ndarray, corners, start: str, rng: np.random.Ge
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
         motion.qpos = result.q.copy()
-    ep = Episode(world, motion, rng)
+    ep = Episode(world, motion, rng, grasp=cfg.grasp)
     if grasped:
         for m in grasped:
             if not ep.close(m):

@@ -756,17 +756,19 @@ class StrategyDressing(Strategy):
     def second_collar_targets(held, shirt) -> tuple[np.ndarray, np.ndarray]:
         """GR2's blind tool positions, from the left hand's: above the pinch, and the pinch [m].
 
-        Hung from one neck point, the shirt swings and its collar sags: measured on the coarse
-        ``hm-s`` pg1 start, the other neck point lies (0.70, −0.10, −0.86) A from the holding
-        hand after the setup's 0.5 s, and (0.41, −0.29, −0.93), (0.34, −0.27, −0.94),
-        (0.35, −0.31, −0.94), (0.34, −0.33, −0.94) A after 1.0, 1.5, 2.0 and 2.5 s, turning
-        slowly after that. GR2 waits ``gr2_wait_s`` and pinches at (0.40, −0.30, −0.92) A (the
-        hand leaning ``tilt_rad``, its wrist out at +x; 0.35 A across is out of reach after some
-        carries), coming down from 6 cm above, the paper's "downward motion along the collar".
-        (Before 2026-12-21 the pinch was (0.35, 0, −0.9) A with the hand upright, out of reach
-        beside the left hand: GR2 was unreachable.)
+        Hung from one neck point, the shirt swings and its collar sags. Measured on the coarse
+        ``hm-s`` pg1 start of the ``pedestals`` layout with Task 3's patch pinch
+        (:func:`~clothlab.protocols.runner.trial_grasp`), the other neck point lies
+        (0.74, 0.23, −0.79) A from the holding hand after the setup's 0.5 s, swings through
+        (0.84, 0.22, −0.75) A at 1.5 s and rests at (0.78, 0.01, −0.82) A from 2.75 s on (trial
+        seeds 1 and 3 agree to 0.01 A). GR2 waits ``gr2_wait_s``, and its pinch, at
+        (0.78, 0, −0.82) A, closes after 3 s, coming down from 6 cm above with the hand leaning
+        ``tilt_rad``, its wrist out at +x: the paper's "downward motion along the collar".
+        (Until 2026-12-24 a single held vertex let the shirt spin about the vertical at 13°/s,
+        so no blind pose could meet the point: the pinch at (0.40, −0.30, −0.92) A, set from a
+        spinning shirt's earlier swing, caught nothing in 3 of 3 trials per head that day.)
         """
-        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.array([0.40, -0.30, -0.92])
+        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.array([0.78, 0.0, -0.82])
         return pinch + 0.06 * _Z, pinch
 
     def _second_collar(self, trial: TrialRun, shirt) -> bool:
