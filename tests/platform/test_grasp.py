@@ -83,3 +83,45 @@ def test_pads_between_vertices_pinch_the_triangle_they_close_on():
     for p, want in (((0.2, 0.2, 0.3), (0.2, 0.2, 0.0)), ((0.5, -1.0, 0.0), (0.5, 0.0, 0.0)),
                     ((2.0, -1.0, 1.0), (1.0, 0.0, 0.0))):  # fmt: skip
         np.testing.assert_allclose(closest_points_on_triangles(np.array(p), t)[0], want)
+
+
+def test_a_patch_pinch_holds_a_caught_vertexs_one_ring():
+    """``GraspCfg.patch``: one or two caught vertices gain the one-ring of the one nearest the
+    tool; none, or three and more, stay as they are."""
+    from clothlab.cloth.mesh import rectangle_mesh
+    from clothlab.platform.grasp import pinch_patch
+
+    mesh = rectangle_mesh(0.5, 0.5, 5)
+    q = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
+    v = int(np.argmin(np.linalg.norm(q - [0.2, 0.2, 0.0], axis=1)))  # an inner vertex
+    ring = np.unique(mesh.faces[(mesh.faces == v).any(axis=1)])
+    assert v in ring and ring.size >= 5
+    np.testing.assert_array_equal(pinch_patch(np.array([v]), q, mesh.faces, q[v]), ring)
+    other = int(ring[ring != v][0])  # two caught: the ring of the one nearer the tool
+    got = pinch_patch(np.array([other, v]), q, mesh.faces, q[v] + [0.001, 0.0, 0.0])
+    np.testing.assert_array_equal(got, np.union1d(ring, [other]))
+    three = np.array(sorted(ring[:3]))
+    np.testing.assert_array_equal(pinch_patch(three, q, mesh.faces, q[v]), three)
+    assert pinch_patch(np.zeros(0, dtype=np.int64), q, mesh.faces, q[v]).size == 0
+
+
+@pytest.mark.parametrize("patch", [False, True])
+def test_the_trials_pinch_reaches_every_hand(patch):
+    """``TrialSetupCfg.grasp`` is the pinch of every hand: the pg2 corners held by one vertex
+    each with the pads' model, by the corner's one-ring with ``patch``."""
+    from clothlab.cloth.resolution import get_resolution
+    from clothlab.protocols.setup import TrialSetupCfg, build_trial
+
+    scene = SceneCfg(cloth=get_object("towel-small"), resolution=get_resolution("coarse"),
+                     team="panda-pair-wide")  # fmt: skip
+    setup = TrialSetupCfg(grasp=GraspCfg(patch=patch))
+    ep, grasped = build_trial(scene, "pg2", 0, np.random.default_rng(0), setup)
+    faces = ep.world.mesh.faces
+    for member, corner in grasped.items():
+        v = ep.world.mesh.vertex(corner)
+        held = ep.hands[member].vertices
+        assert ep.hands[member].cfg.patch is patch and v in held
+        if patch:
+            np.testing.assert_array_equal(np.sort(held), np.unique(faces[(faces == v).any(1)]))
+        else:
+            assert held.size < 3

@@ -7,7 +7,14 @@ import pytest
 
 from clothlab.cli.main import main
 from clothlab.errors import ConfigError
-from clothlab.protocols.runner import RESULT_FILE, RunCfg, run_subtask, trial_dir
+from clothlab.protocols.runner import (
+    PINCH,
+    RESULT_FILE,
+    RunCfg,
+    run_subtask,
+    trial_dir,
+    trial_grasp,
+)
 
 
 def _cfg(trials, workers=1):
@@ -187,8 +194,38 @@ def test_a_dressing_ft_run_settled_the_old_way_is_refused(tmp_path):
     fd = dataclasses.replace(cfg, start="fd")
     folder = tmp_path / "fd"
     folder.mkdir()
-    (folder / "run.json").write_text(json.dumps({"config": fd.to_dict(), "seeds": {}}))
+    (folder / "run.json").write_text(json.dumps({"config": fd.to_dict(), "seeds": {},
+                                                 PINCH: "patch"}))  # fmt: skip
     _check_run_file(folder, fd, overwrite=False)  # resumes: no error
+
+
+@pytest.mark.parametrize("start", ["pg1", "pg2", "ft"])
+def test_a_dressing_run_of_single_vertex_pinches_is_refused(tmp_path, start):
+    """Task 3's hands pinch a patch since 2026-12-24 evening: a run.json without ``pinch`` had
+    single-vertex pinches (a shirt hung from one hand spun about it) and is not continued; a
+    run written now carries the key and resumes; other tasks keep the pads' model."""
+    import json
+
+    from clothlab.protocols.runner import GARMENT_SETTLE, _check_run_file
+
+    cfg = RunCfg(task="dressing", start=start, object_name="hm-s", strategy="dressing",
+                 head="sh")  # fmt: skip
+    (tmp_path / "run.json").write_text(json.dumps({"config": cfg.to_dict(), "seeds": {},
+                                                   GARMENT_SETTLE: "self-contact"}))  # fmt: skip
+    with pytest.raises(ConfigError, match="single vertices"):
+        _check_run_file(tmp_path, cfg, overwrite=False)
+    _check_run_file(tmp_path, cfg, overwrite=True)
+    assert PINCH in json.loads((tmp_path / "run.json").read_text())
+    _check_run_file(tmp_path, cfg, overwrite=False)
+
+
+def test_every_task_names_its_pinch():
+    from clothlab.platform.grasp import GraspCfg
+    from clothlab.protocols.tasks import PROTOCOLS
+
+    for task in PROTOCOLS:
+        grasp = trial_grasp(task)
+        assert grasp == (GraspCfg(patch=True) if task == "dressing" else None), task
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):
