@@ -23,7 +23,9 @@ import numpy as np
 
 def main() -> None:
     """Time both and write the JSON."""
-    from clothlab.protocols.runner import RunCfg, trial_scene
+    import dataclasses
+
+    from clothlab.protocols.runner import RunCfg, patch_pinch, trial_scene
     from clothlab.protocols.setup import build_trial
     from clothlab.protocols.strategies import get_strategy
 
@@ -38,7 +40,8 @@ def main() -> None:
     strategy = get_strategy("dressing")()
     scene = trial_scene(cfg, strategy.team)
     t0 = time.perf_counter()
-    ep, _ = build_trial(scene, "pg2", 1, np.random.default_rng(1), cfg=strategy.trial_setup("pg2"))
+    setup = dataclasses.replace(strategy.trial_setup("pg2"), patch_pinch=patch_pinch(cfg.task))
+    ep, _ = build_trial(scene, "pg2", 1, np.random.default_rng(1), cfg=setup)  # as a trial's
     setup_s = time.perf_counter() - t0
     w = ep.world
     frames = round(a.seconds / w.clock.frame_dt_s)

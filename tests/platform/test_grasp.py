@@ -105,23 +105,56 @@ def test_a_patch_pinch_holds_a_caught_vertexs_one_ring():
     assert pinch_patch(np.zeros(0, dtype=np.int64), q, mesh.faces, q[v]).size == 0
 
 
+def test_a_patch_never_takes_what_another_hand_holds():
+    """The vertex nearest the pads held by the other hand: the patch grows round the one this
+    hand caught, and never takes the other hand's vertices."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.mesh import rectangle_mesh
+    from clothlab.platform.hands import Hand
+
+    mesh = rectangle_mesh(0.5, 0.5, 5)
+    q = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
+    a = int(np.argmin(np.linalg.norm(q - [0.2, 0.2, 0.0], axis=1)))
+    b = int(np.argmin(np.linalg.norm(q - [0.3, 0.2, 0.0], axis=1)))  # a's neighbour, 10 cm on
+    anchored = {"grasp:right": np.array([a])}
+    world = SimpleNamespace(
+        mesh=mesh, positions=lambda: q,
+        anchors=SimpleNamespace(groups=list(anchored), vertices=lambda n: anchored[n]),
+        anchor=lambda name, v: anchored.__setitem__(name, np.asarray(v)),
+    )  # fmt: skip
+    hand = object.__new__(Hand)  # the capture alone, without a robot
+    hand.world, hand.prefix, hand.vertices = world, "left", np.zeros(0, dtype=np.int64)
+    hand.cfg = GraspCfg(pad_half_width_m=0.11, pad_half_length_m=0.05, capture_half_gap_m=0.01,
+                        patch=True)  # fmt: skip
+    hand.spec = SimpleNamespace(gripper=SimpleNamespace(opening_max_m=0.08))
+    down = np.diag([1.0, -1.0, -1.0])  # pads close across y, a 22 cm wide box along x
+    hand.tool_pose = lambda: (q[a] + [0.04, 0.0, 0.0], down)  # nearer a than b
+    assert hand._capture() > 0
+    held = set(anchored["grasp:left"].tolist())
+    ring_b = set(np.unique(mesh.faces[(mesh.faces == b).any(axis=1)]).tolist())
+    assert a not in held and held == ring_b - {a}
+
+
 @pytest.mark.parametrize("patch", [False, True])
 def test_the_trials_pinch_reaches_every_hand(patch):
-    """``TrialSetupCfg.grasp`` is the pinch of every hand: the pg2 corners held by one vertex
-    each with the pads' model, by the corner's one-ring with ``patch``."""
+    """``TrialSetupCfg.patch_pinch`` reaches every hand, on its robot's pads: the pg2 corners
+    held by one vertex each without it, by the corner's one-ring with it."""
     from clothlab.cloth.resolution import get_resolution
     from clothlab.protocols.setup import TrialSetupCfg, build_trial
 
     scene = SceneCfg(cloth=get_object("towel-small"), resolution=get_resolution("coarse"),
                      team="panda-pair-wide")  # fmt: skip
-    setup = TrialSetupCfg(grasp=GraspCfg(patch=patch))
+    setup = TrialSetupCfg(patch_pinch=patch)
     ep, grasped = build_trial(scene, "pg2", 0, np.random.default_rng(0), setup)
     faces = ep.world.mesh.faces
     for member, corner in grasped.items():
         v = ep.world.mesh.vertex(corner)
         held = ep.hands[member].vertices
-        assert ep.hands[member].cfg.patch is patch and v in held
+        cfg = ep.hands[member].cfg
+        assert cfg.patch is patch and v in held
+        assert cfg.pad_half_width_m == GraspCfg().pad_half_width_m  # the Panda's own pads
         if patch:
             np.testing.assert_array_equal(np.sort(held), np.unique(faces[(faces == v).any(1)]))
         else:
-            assert held.size < 3
+            np.testing.assert_array_equal(held, [v])  # the corner alone

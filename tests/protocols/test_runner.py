@@ -11,9 +11,9 @@ from clothlab.protocols.runner import (
     PINCH,
     RESULT_FILE,
     RunCfg,
+    patch_pinch,
     run_subtask,
     trial_dir,
-    trial_grasp,
 )
 
 
@@ -177,8 +177,8 @@ def test_a_dressing_run_from_before_the_layouts_is_refused_and_other_tasks_resum
 def test_a_dressing_ft_run_settled_the_old_way_is_refused(tmp_path):
     """A dressing ft run.json without ``garment_settle`` had its flat shirt settled without
     self-contact (its panels inside each other): this code would mix the two starts. A run
-    written now carries the key and resumes; an old fd run (settled with self-contact all
-    along) resumes too."""
+    written now carries the key and resumes; an fd run (settled with self-contact all along)
+    needs no such key (its ``pinch`` key is another check)."""
     import json
 
     from clothlab.protocols.runner import GARMENT_SETTLE, _check_run_file
@@ -219,13 +219,19 @@ def test_a_dressing_run_of_single_vertex_pinches_is_refused(tmp_path, start):
     _check_run_file(tmp_path, cfg, overwrite=False)
 
 
-def test_every_task_names_its_pinch():
-    from clothlab.platform.grasp import GraspCfg
+def test_every_task_names_its_pinch_and_a_run_of_another_pinch_is_refused(tmp_path):
+    import json
+
+    from clothlab.protocols.runner import _check_run_file
     from clothlab.protocols.tasks import PROTOCOLS
 
-    for task in PROTOCOLS:
-        grasp = trial_grasp(task)
-        assert grasp == (GraspCfg(patch=True) if task == "dressing" else None), task
+    assert {t: patch_pinch(t) for t in PROTOCOLS} == {t: t == "dressing" for t in PROTOCOLS}
+    towel = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="towel-fold")
+    (tmp_path / "run.json").write_text(json.dumps({"config": towel.to_dict(), PINCH: "patch"}))
+    with pytest.raises(ConfigError, match="pinched as 'patch'"):
+        _check_run_file(tmp_path, towel, overwrite=False)
+    _check_run_file(tmp_path, towel, overwrite=True)
+    assert json.loads((tmp_path / "run.json").read_text())[PINCH] == "pads"
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):

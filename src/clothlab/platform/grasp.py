@@ -140,10 +140,12 @@ def captured_surface(
 
 def pinch_patch(inside: np.ndarray, positions: np.ndarray, faces: np.ndarray,
                 tool_p: np.ndarray) -> np.ndarray:  # fmt: skip
-    """``GraspCfg.patch``'s pinch: sorted vertex indices.
+    """``GraspCfg.patch``'s pinch: the vertex indices it holds.
 
-    A pinch of one or two vertices gets the one-ring of the one nearest ``tool_p``; any other
-    pinch (none, or three and more) stays as it is.
+    A pinch of one or two vertices gets the one-ring of the one nearest ``tool_p`` (sorted);
+    any other pinch (none, or three and more, as a surface triangle) is returned as it is. The
+    rule counts vertices, not their spread: three caught vertices of stacked layers, as in a
+    crumpled pile, get no ring.
     """
     inside = np.asarray(inside, dtype=np.int64)
     if not 1 <= inside.size < 3:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from clothlab.platform.grasp import (
@@ -23,14 +25,18 @@ class Hand:
         prefix: Team member (``left``/``right``).
         cfg: Pinch geometry and slip mode; default the robot's pads.
         grip_force_n: Squeezing force [N]; default the gripper spec's.
+        patch: Set ``GraspCfg.patch`` on that pinch (the pads' geometry stays); None leaves it.
     """
 
-    def __init__(self, world, prefix: str, cfg: GraspCfg | None = None, grip_force_n=None):
+    def __init__(self, world, prefix: str, cfg: GraspCfg | None = None, grip_force_n=None,
+                 patch: bool | None = None):  # fmt: skip
         member = world.member(prefix)
         self.world, self.prefix = world, prefix
         self.spec = get_robot(member.robot)
         flat = self.spec.gripper.flat_pads
         self.cfg = cfg or (GraspCfg.flat() if flat else GraspCfg())
+        if patch is not None:
+            self.cfg = dataclasses.replace(self.cfg, patch=patch)
         self.grip_force_n = self.spec.gripper.grip_force_n if grip_force_n is None else grip_force_n
         self.bound_n = slip_bound_n(self.spec.gripper, self.grip_force_n)
         self.vertices = np.zeros(0, dtype=np.int64)
@@ -119,6 +125,7 @@ class Hand:
         if not inside.size and self.cfg.surface:
             half = 0.5 * self.spec.gripper.opening_max_m  # the open fingers straddle a sheet
             inside = captured_surface(q, self.world.mesh.faces, p, r, self.cfg, half)
+        inside = np.array([i for i in inside if i not in held], dtype=np.int64)
         if self.cfg.patch:  # one or two vertices: a ball joint; the pads hold an area
             inside = pinch_patch(inside, q, self.world.mesh.faces, p)
         v = np.array([i for i in inside if i not in held], dtype=np.int64)

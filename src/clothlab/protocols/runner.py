@@ -39,9 +39,9 @@ GARMENT_SETTLE = "garment_settle"
 """A ``run.json`` key: how its garment's lying starts were settled (since 34c5530, with
 self-contact; a dressing ft run without it had its shirt's panels settled inside each other)."""
 PINCH = "pinch"
-"""A ``run.json`` key: the pinch model of its trials' hands (:func:`trial_grasp`), where the task
-has its own. A dressing run without it was made with single-vertex pinches, about which a shirt
-hung from one hand spins (a run of 2026-12-24 or earlier)."""
+"""A ``run.json`` key and a recording's meta entry: the pinch model of the trials' hands
+(:func:`patch_pinch`: ``patch`` or ``pads``). A dressing run without it was made with
+single-vertex pinches, about which a shirt hung from one hand spins (2026-12-24 or earlier)."""
 DRESSING_COLLAR_N_M = 300.0
 """Task 3's default neckband: a rib-knit collar band at this stretch and area stiffness, a
 fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
@@ -142,17 +142,18 @@ class RunCfg:
         return json.loads(json.dumps(dataclasses.asdict(self)))
 
 
-def trial_grasp(task: str):
-    """The pinch model of a task's hands (a :class:`~clothlab.platform.grasp.GraspCfg`).
+def patch_pinch(task: str) -> bool:
+    """Whether a task's hands pinch a patch (``GraspCfg.patch`` on each robot's pads).
 
-    None: each robot's pads. Task 3 (``dressing``) pinches a patch (``GraspCfg(patch=True)``):
-    its shirt hangs from one hand in pg1 and in every carry of cr, ft and fd, and a single held
-    vertex let it spin (docs/robots.md, grasping). The other tasks keep the pads' model their
-    sheets were made with.
+    Task 3 (``dressing``) does: its shirt hangs from one hand in pg1 and in every carry of cr,
+    ft and fd, and a single held vertex let it spin (docs/robots.md, grasping). The other tasks
+    keep the single-vertex pinch their sheets were made with.
     """
-    from clothlab.platform.grasp import GraspCfg
+    return task == "dressing"
 
-    return GraspCfg(patch=True) if task == "dressing" else None
+
+def _pinch_name(task: str) -> str:
+    return "patch" if patch_pinch(task) else "pads"
 
 
 def trial_dir(out: Path, trial: int) -> Path:
@@ -250,7 +251,7 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     from clothlab.platform.recording import read_recording, write_recording
     from clothlab.protocols.judge import judge_trial
     from clothlab.protocols.media import SnapshotRecorder, VideoRecorder
-    from clothlab.protocols.setup import trial_episode
+    from clothlab.protocols.setup import TrialSetupCfg, trial_episode
     from clothlab.protocols.strategies import get_strategy
     from clothlab.protocols.strategy import Knowledge, TrialRun
     from clothlab.protocols.tasks import get_protocol
@@ -260,8 +261,8 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     strategy = get_strategy(cfg.strategy)()
     obj = scene.cloth
     setup = strategy.trial_setup(cfg.start)
-    if (grasp := trial_grasp(cfg.task)) is not None:  # the task's pinch, whatever the strategy
-        setup = dataclasses.replace(setup, grasp=grasp)
+    # the task's pinch, whatever the strategy's setup says
+    setup = dataclasses.replace(setup or TrialSetupCfg(), patch_pinch=patch_pinch(cfg.task))
     rng = np.random.default_rng(seed)
     ep, grasped = trial_episode(world, prep.positions, prep.corners, cfg.start, rng, setup)
     w = ep.world
@@ -287,6 +288,7 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
         "cloth_area_m2": obj.area_m2, "cloth_size_m": list(size_m(obj)),
         "table": dataclasses.asdict(w.cfg.table), "head_size": cfg.head,
         "layout": cfg.layout, "collar_stretch_n_m": cfg.collar_stretch_n_m,
+        PINCH: _pinch_name(cfg.task),
         "head": None if scene.head is None else dataclasses.asdict(scene.head),
         "neck_ring": [int(i) for i in getattr(w.mesh, "neck_ring", ())],
         "head_clearance_m": float(min(ep.head_clearance_m, 1.0)),
@@ -391,11 +393,16 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
                 "continue it with other ones. Finish it with the code of its run.json's "
                 "git_revision, or use another --out (or --overwrite)"
             )
-        if trial_grasp(cfg.task) is not None and PINCH not in written:
+        if patch_pinch(cfg.task) and PINCH not in written:
             raise ConfigError(
                 f"{out} holds a {cfg.task} run from 2026-12-24 or earlier, whose hands held "
                 "single vertices (a shirt hung from one hand spun about it); this code pinches "
                 "a patch and would mix the two. Use another --out (or --overwrite)"
+            )
+        if written.get(PINCH, "pads") != _pinch_name(cfg.task):
+            raise ConfigError(
+                f"{out} holds a run whose hands pinched as {written.get(PINCH)!r}; this code "
+                f"pinches as {_pinch_name(cfg.task)!r}. Use another --out (or --overwrite)"
             )
         free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
         now = {k: v for k, v in cfg.to_dict().items() if k not in free}
@@ -412,11 +419,9 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
         if old["trials"] >= cfg.trials:
             return
     seeds = {str(k): cfg.trial_seed(k) for k in range(1, cfg.trials + 1)}
-    written = {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance(),
-               GARMENT_SETTLE: "self-contact in every lying start"}  # fmt: skip
-    if trial_grasp(cfg.task) is not None:
-        written[PINCH] = "patch: a pinch of one or two vertices holds a caught vertex's one-ring"
-    write_json_atomic(path, written)
+    write_json_atomic(path, {"config": cfg.to_dict(), "seeds": seeds, "provenance": provenance(),
+                             GARMENT_SETTLE: "self-contact in every lying start",
+                             PINCH: _pinch_name(cfg.task)})  # fmt: skip
 
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from clothlab.errors import ClothlabError
-from clothlab.platform.grasp import GraspCfg
 from clothlab.validate import require_positive
 
 
@@ -61,9 +60,10 @@ class TrialSetupCfg:
     """Pandas: hold with the tools leaning this far towards the other hand (or, holding one
     point, the other robot) (:func:`~clothlab.robots.motion.leaning_down_pose`) [rad]; None for
     :func:`~clothlab.robots.motion.grasp_pose`."""
-    grasp: GraspCfg | None = None
-    """Every hand's pinch in the trial (the pre-grasp and every later grasp); None: each
-    robot's pads (:class:`~clothlab.platform.grasp.GraspCfg`)."""
+    patch_pinch: bool = False
+    """Every hand in the trial (the pre-grasp and every later grasp) pinches a patch
+    (``GraspCfg.patch`` on the robot's pads). The protocol runner sets it per task
+    (:func:`clothlab.protocols.runner.patch_pinch`), whatever a strategy's setup says."""
 
     def __post_init__(self) -> None:
         require_positive("hold clearance", self.hold_clearance_m, "m")
@@ -214,7 +214,7 @@ def trial_episode(world, pos: np.ndarray, corners, start: str, rng: np.random.Ge
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
         motion.qpos = result.q.copy()
-    ep = Episode(world, motion, rng, grasp=cfg.grasp)
+    ep = Episode(world, motion, rng, patch=cfg.patch_pinch)
     if grasped:
         for m in grasped:
             if not ep.close(m):

@@ -72,8 +72,8 @@ class Episode:
             to this [s]; a converged one restores ``solve_rate_hz``. Only converged readings
             count as forces (:mod:`clothlab.robots.solve_schedule` says what else they decide).
             Default: :data:`clothlab.robots.solve_schedule.BACKOFF_MAX_S`.
-        grasp: Every hand's pinch (:class:`~clothlab.platform.grasp.GraspCfg`); default each
-            robot's pads.
+        patch: ``GraspCfg.patch`` for every hand's pinch, on each robot's pads
+            (:class:`~clothlab.platform.hands.Hand`); None: the pads' default (off).
     """
 
     def __init__(
@@ -85,7 +85,7 @@ class Episode:
         solve_rate_hz: float = 100.0,
         joint_torque: JointTorqueCfg | None = None,
         backoff_max_s: float | None = None,
-        grasp=None,
+        patch: bool | None = None,
     ):
         self.world, self.motion = world, motion
         self.schedule = SolveSchedule.from_rates(
@@ -93,7 +93,7 @@ class Episode:
             solve_rate_hz,
             BACKOFF_MAX_S if backoff_max_s is None else backoff_max_s,
         )
-        self.hands = {p: Hand(world, p, grasp) for p in world.robots}
+        self.hands = {p: Hand(world, p, patch=patch) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
         self.equilibrium = EquilibriumSolver(world, equilibrium_cfg_for(world))
         self.rec = Recording()

@@ -758,7 +758,7 @@ class StrategyDressing(Strategy):
 
         Hung from one neck point, the shirt swings and its collar sags. Measured on the coarse
         ``hm-s`` pg1 start of the ``pedestals`` layout with Task 3's patch pinch
-        (:func:`~clothlab.protocols.runner.trial_grasp`), the other neck point lies
+        (:func:`~clothlab.protocols.runner.patch_pinch`), the other neck point lies
         (0.74, 0.23, −0.79) A from the holding hand after the setup's 0.5 s, swings through
         (0.84, 0.22, −0.75) A at 1.5 s and rests at (0.78, 0.01, −0.82) A from 2.75 s on (trial
         seeds 1 and 3 agree to 0.01 A). GR2 waits ``gr2_wait_s``, and its pinch, at
