@@ -175,6 +175,7 @@ def test_the_descent_keeps_the_centred_position_not_the_heads():
     s.wiggle_m = 0.0
     centres = []
     s._go = lambda trial, centre, opening, yaw: centres.append(np.array(centre, dtype=float))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     s._descent_floor = lambda head, table_z, centre_xy, opening: 0.90
     s._descent_opening = lambda head, table_z, centre_xy, neck_width_m: 0.15
@@ -224,6 +225,7 @@ def test_the_floor_sweep_steps_to_each_side_and_back_at_the_floor_clear_of_the_h
     s.wiggle_m, s.floor_sweep_m = 0.0, sweep
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
@@ -270,6 +272,7 @@ def test_the_floor_pull_opens_the_formation_then_goes_below_the_cut_clear_of_the
     s.wiggle_m, s.floor_pull_m, s.pull_stretch_max = 0.0, 0.05, widest
     goes, events = [], []
     s._go = lambda trial, centre, opening, yaw: goes.append((np.array(centre, float), opening))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
@@ -316,6 +319,7 @@ def test_the_sweep_after_the_pull_runs_at_the_pull_depth_with_the_opened_formati
     s.wiggle_m, s.floor_pull_m, s.floor_sweep_m, s.sweep_after_pull = 0.0, 0.05, 0.04, True
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre, float), opening))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
@@ -354,6 +358,7 @@ def test_the_twist_turns_the_formation_both_ways_and_back_at_the_lowest_point(pu
     s.wiggle_m, s.floor_pull_m, s.floor_twist_rad = 0.0, pull, 0.12
     log = []
     s._go = lambda trial, centre, opening, yaw: log.append(("go", np.array(centre), opening, yaw))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(
         knowledge=SimpleNamespace(garment=lambda: shirt),
@@ -467,6 +472,7 @@ def test_the_centring_stays_within_its_range_of_the_heads_axis(reach):
     s.wiggle_m, s.centre_range_m, s.dressing_steps = 0.0, reach, 12
     goes = []
     s._go = lambda trial, centre, opening, yaw: goes.append(np.array(centre, float))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._retreat = lambda trial, hover: None
     s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
     s._too_strong = lambda trial, obs=None: False
@@ -524,6 +530,7 @@ def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centre
         state["centre"] = np.array(centre, float)
 
     s._go = go
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._retreat = lambda trial, hover: None
     s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
     s._too_strong = lambda trial, obs=None: False
@@ -631,6 +638,7 @@ def test_the_cloth_centroid_steering_centres_the_opening_from_the_picture():
         return _head_picture((c - 0.01, c + 0.01))
 
     s._go = go
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._retreat = lambda trial, hover: None
     s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
     s._too_strong = lambda trial, obs=None: False
@@ -726,6 +734,7 @@ def test_off_the_axis_the_floor_steps_stop_where_a_hand_would_meet_the_head(step
     assert s._hand_gap(head, z, centre, opening, 0.0) >= s.clearance_m  # where it stands
     poses, events = [], []
     s._go = lambda trial, c, o, yaw: poses.append((np.array(c, float), o, yaw))
+    s._approach = s._go  # the first move to the pre-position, as any other
     s._too_strong = lambda trial: False
     trial = SimpleNamespace(episode=SimpleNamespace(
         event=lambda kind, **d: events.append((kind, d)), wait=lambda t: None))  # fmt: skip
@@ -753,3 +762,43 @@ def test_the_camera_baseline_is_the_baseline_with_the_cloth_centroid_steering():
     assert (StrategyDressing.steer_by, camera.steer_by) == ("free_area", "cloth_centroid")
     own = {k for k in vars(camera) if not k.startswith("_")}
     assert own == {"name", "description", "steer_by"}  # everything else is the baseline's
+
+
+def test_the_first_move_goes_up_then_across_without_widening_the_collar():
+    """MAN's first move from a hold: straight up, then straight across, the hands in step, so
+    their distance never exceeds its value at either end of a line; out of reach, the joint
+    move stands in."""
+    from types import SimpleNamespace
+
+    from clothlab.errors import UnreachableError
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    s = StrategyDressing()
+    held = {"left": np.array([0.017, -0.28, 1.29]), "right": np.array([0.138, -0.28, 1.164])}
+    centre, opening = np.array([0.0, -0.05, 1.475]), 1.05 * 0.154
+    paths, events, goes = [], [], []
+    episode = SimpleNamespace(move_path=paths.append,
+                              event=lambda kind, **d: events.append(kind))  # fmt: skip
+    trial = SimpleNamespace(observe=lambda: SimpleNamespace(tool_positions_m=held),
+                            episode=episode)  # fmt: skip
+    s._go = lambda trial, c, o, yaw: goes.append(c)
+    s._approach(trial, centre, opening, 0.0)
+    (path,) = paths
+    pts = {m: np.array([p.position_m for p in poses]) for m, poses in path.items()}
+    n = s.approach_points
+    assert all(len(p) == 2 * n for p in pts.values()) and not goes
+    for m, p in pts.items():
+        np.testing.assert_allclose(p[:n, :2], np.tile(held[m][:2], (n, 1)))  # up first
+        np.testing.assert_allclose(p[n - 1 :, 2], centre[2])  # then across at the height
+        np.testing.assert_allclose(p[-1], s._formation(centre, opening, 0.0)[m].position_m)
+    gap = np.linalg.norm(pts["right"] - pts["left"], axis=1)
+    ends = [np.linalg.norm(held["right"] - held["left"]), gap[n - 1], gap[-1]]
+    assert gap.max() <= max(ends) + 1e-12
+    assert s._commanded is not None and s._commanded[1] == opening
+
+    def unreachable(paths):
+        raise UnreachableError("path waypoint 3 unreachable for right")
+
+    episode.move_path = unreachable
+    s._approach(trial, centre, opening, 0.0)
+    assert events == ["approach_joint_space"] and len(goes) == 1

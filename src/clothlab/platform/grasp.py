@@ -54,6 +54,11 @@ class GraspCfg:
     the 16 s measured, where a real pinch's pads stop the turn; held by its one-ring it came to
     rest within 3 s (docs/robots.md, grasping). Off by default: the score sheets of Tasks 1 and
     2 and the textile datasets were made without it."""
+    patch_turns: bool = False
+    """Whether a patch (``patch``) turns with the hand. False: it follows the tool centre
+    point's position and keeps the orientation it was caught in. A one-ring of a coarse mesh is
+    wider than the pads, and turned with the hand it strains the cells round it far more than a
+    real pad turns real cloth (docs/robots.md, grasping)."""
 
     def __post_init__(self) -> None:
         require_positive("pad half width", self.pad_half_width_m, "m")

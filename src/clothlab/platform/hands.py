@@ -41,6 +41,7 @@ class Hand:
         self.bound_n = slip_bound_n(self.spec.gripper, self.grip_force_n)
         self.vertices = np.zeros(0, dtype=np.int64)
         self._local = np.zeros((0, 3))
+        self._turns = True  # the held vertices turn with the tool (all but a patch)
         self.closed = False
         self.slips = 0
         self._set_fingers(self.spec.gripper.opening_max_m)
@@ -91,7 +92,8 @@ class Hand:
         if not self.vertices.size:
             return
         p, r = self.tool_pose()
-        self.world.move_anchor(self.anchor_name, p + self._local @ r.T)
+        turn = r if self._turns else np.eye(3)  # a patch keeps the orientation it was caught in
+        self.world.move_anchor(self.anchor_name, p + self._local @ turn.T)
 
     def check_slip(self, hold_force_n: np.ndarray, margin_n: float = 0.0) -> bool:
         """Let go if the hold's in-plane force exceeds ``2 μ F_g`` (plus ``margin_n``).
@@ -126,11 +128,13 @@ class Hand:
             half = 0.5 * self.spec.gripper.opening_max_m  # the open fingers straddle a sheet
             inside = captured_surface(q, self.world.mesh.faces, p, r, self.cfg, half)
         inside = np.array([i for i in inside if i not in held], dtype=np.int64)
+        caught = inside.size
         if self.cfg.patch:  # one or two vertices: a ball joint; the pads hold an area
             inside = pinch_patch(inside, q, self.world.mesh.faces, p)
+        self._turns = not (inside.size > caught and not self.cfg.patch_turns)
         v = np.array([i for i in inside if i not in held], dtype=np.int64)
         if v.size:
-            self._local = (q[v] - p) @ r
+            self._local = (q[v] - p) @ (r if self._turns else np.eye(3))
             self.world.anchor(self.anchor_name, v)
         self.vertices = v
         return int(v.size)

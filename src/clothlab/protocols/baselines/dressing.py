@@ -245,6 +245,11 @@ class StrategyDressing(Strategy):
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
     """... cr: this far, into the crumpled pile (the fingers pass through cloth) [m]."""
+    approach_points = 3
+    """MAN's first move goes up, then across, through this many waypoints each [-]. The hands
+    stop at every waypoint (the pip build of ruckig), so more waypoints slow the move: with 8
+    each the pg1 approach took 7.5 s; the joint-space bow between waypoints shrinks with the
+    square of their spacing."""
     gr2_wait_s = 1.0
     """GR2 first waits this long for the shirt hanging from one hand to stop swinging [s]."""
     approach_m = 0.08
@@ -308,6 +313,35 @@ class StrategyDressing(Strategy):
     def _go(self, trial: TrialRun, centre, opening: float, yaw: float) -> None:
         trial.episode.move(self._formation(centre, opening, yaw))
         self._commanded = (np.array(centre, dtype=float), float(opening), float(yaw))
+
+    def _approach(self, trial: TrialRun, centre, opening: float, yaw: float) -> None:
+        """The first move to the pre-position: straight up to its height, then straight across.
+
+        The hands go in step along straight lines (:meth:`Episode.move_path`), so the distance
+        between them stays between its values at the ends of each line: the collar is never
+        pulled wider than the hold it starts from or the formation it goes to. A joint-space
+        move bows the hands' paths: measured from the pg1 hold after GR2 (the neck points
+        1.13 A apart, the back neckline already taut), it pulled them to 1.25 A within 0.14 s;
+        held by Task 3's patch pinches both hands read 36 N and the left one slipped. Where a
+        waypoint is out of reach the joint-space move stands in (event ``approach_joint_space``).
+        """
+        targets = self._formation(centre, opening, yaw)
+        start = trial.observe().tool_positions_m
+        axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        inward = {"left": axis, "right": -axis}
+        s = np.linspace(0.0, 1.0, self.approach_points + 1)[1:]
+        paths = {}
+        for m, goal in targets.items():
+            a, b = np.asarray(start[m], dtype=float), np.asarray(goal.position_m, dtype=float)
+            top = np.array([a[0], a[1], b[2]])
+            points = [a + k * (top - a) for k in s] + [top + k * (b - top) for k in s]
+            paths[m] = [team_pose(p, inward[m], self.tilt_rad) for p in points]
+        try:
+            trial.episode.move_path(paths)
+            self._commanded = (np.array(centre, dtype=float), float(opening), float(yaw))
+        except UnreachableError as error:
+            trial.episode.event("approach_joint_space", error=str(error)[:300])
+            self._go(trial, centre, opening, yaw)
 
     def _retreat(self, trial: TrialRun, hover: float) -> None:
         """Back out of an attempt: straight up to ``hover`` before anything moves sideways.
@@ -383,7 +417,10 @@ class StrategyDressing(Strategy):
         wide = self.stretch * shirt.neck_width_m
         self._retreat(trial, hover)
         centre, opening, yaw = np.array([hx, hy, hover]), wide, 0.0
-        self._go(trial, centre, opening, yaw)
+        if self._commanded is None:  # from the hold the start or GR2 left the hands in
+            self._approach(trial, centre, opening, yaw)
+        else:
+            self._go(trial, centre, opening, yaw)
         trial.episode.wait(self.step_s)
         base = {m: f.copy() for m, f in self._forces(trial).items()}
         ring = crown + 0.5 * shirt.front_drop_m  # the hands' height with the ring at the crown
