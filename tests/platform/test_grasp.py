@@ -158,3 +158,40 @@ def test_the_trials_pinch_reaches_every_hand(patch):
             np.testing.assert_array_equal(np.sort(held), np.unique(faces[(faces == v).any(1)]))
         else:
             np.testing.assert_array_equal(held, [v])  # the corner alone
+
+
+@pytest.mark.parametrize("turns", [False, True])
+def test_a_patch_follows_the_hands_position_and_turns_only_if_told(turns):
+    """``patch_turns`` off (the default): a patch moves with the tool centre point and keeps the
+    orientation it was caught in; on, it turns with the hand as a point pinch does."""
+    from types import SimpleNamespace
+
+    from clothlab.cloth.mesh import rectangle_mesh
+    from clothlab.platform.hands import Hand
+
+    mesh = rectangle_mesh(0.5, 0.5, 5)
+    q = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
+    a = int(np.argmin(np.linalg.norm(q - [0.2, 0.2, 0.0], axis=1)))
+    anchored, moved = {}, {}
+    world = SimpleNamespace(
+        mesh=mesh, positions=lambda: q,
+        anchors=SimpleNamespace(groups=[], vertices=lambda n: anchored[n]),
+        anchor=lambda name, v: anchored.__setitem__(name, np.asarray(v)),
+        move_anchor=lambda name, x: moved.__setitem__(name, np.asarray(x)),
+    )  # fmt: skip
+    hand = object.__new__(Hand)
+    hand.world, hand.prefix, hand.vertices = world, "left", np.zeros(0, dtype=np.int64)
+    hand.cfg = GraspCfg(patch=True, patch_turns=turns)
+    hand.spec = SimpleNamespace(gripper=SimpleNamespace(opening_max_m=0.08))
+    hand.closed = True
+    down = np.diag([1.0, -1.0, -1.0])
+    hand.tool_pose = lambda: (q[a] + [0.0, 0.0, 0.005], down)
+    assert hand._capture() > 1  # a vertex and its ring
+    offsets = q[hand.vertices] - hand.tool_pose()[0]
+    c, s_ = np.cos(0.5), np.sin(0.5)
+    turned = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]]) @ down  # 0.5 rad about z
+    new_p = q[a] + [0.1, 0.0, 0.2]
+    hand.tool_pose = lambda: (new_p, turned)
+    hand.follow()
+    rotation = turned @ down.T if turns else np.eye(3)
+    np.testing.assert_allclose(moved["grasp:left"], new_p + offsets @ rotation.T, atol=1e-12)
