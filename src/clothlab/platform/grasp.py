@@ -56,9 +56,9 @@ class GraspCfg:
     2 and the textile datasets were made without it."""
     patch_turns: bool = False
     """Whether a patch (``patch``) turns with the hand. False: it follows the tool centre
-    point's position and keeps the orientation it was caught in. A one-ring of a coarse mesh is
-    wider than the pads, and turned with the hand it strains the cells round it far more than a
-    real pad turns real cloth (docs/robots.md, grasping)."""
+    point's position and keeps the orientation it was caught in: a one-ring of a coarse mesh is
+    wider than the pads, and turning it rigidly would impose the wrist's rotation on more cloth
+    than real pads hold (a judgement; docs/robots.md, grasping)."""
 
     def __post_init__(self) -> None:
         require_positive("pad half width", self.pad_half_width_m, "m")
