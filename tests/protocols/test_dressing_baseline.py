@@ -490,7 +490,7 @@ def test_the_centring_stays_within_its_range_of_the_heads_axis(reach):
     assert dy.min() == pytest.approx(-reach) and dy.max() <= 1e-12
 
 
-def test_the_ring_offset_is_the_rings_area_centroid_off_the_axis():
+def test_the_ring_offset_is_the_rings_area_centroid_off_the_axis_or_its_outlines():
     from clothlab.protocols.baselines.dressing import ring_offset
 
     t = np.linspace(0.0, 2.0 * np.pi, 40, endpoint=False)
@@ -503,8 +503,18 @@ def test_the_ring_offset_is_the_rings_area_centroid_off_the_axis():
     idx = np.arange(5, 5 + len(t))
     np.testing.assert_allclose(ring_offset(pos, idx, (0.2, 0.1)), [0.01, -0.02], atol=2e-4)
     assert np.linalg.norm(ring[:, :2].mean(0) - [0.21, 0.08]) > 0.01
-    flat = np.c_[np.linspace(0, 1, 4), np.zeros(4), np.zeros(4)]  # zero area: the mean
+    flat = np.c_[np.linspace(0, 1, 4), np.zeros(4), np.zeros(4)]  # zero area: the outline's
     np.testing.assert_allclose(ring_offset(flat, range(4), (0.0, 0.0)), [0.5, 0.0])
+    # a folded ring seen from above: a figure eight whose lobes almost cancel in signed area
+    # (one 2 % larger); the shoelace centroid lands metres off, the outline's at its middle
+    t = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False)
+    lobe = np.where(np.sin(t) > 0, 1.02, 1.0)
+    eight = np.c_[0.1 + 0.08 * np.sin(t) * lobe, 0.2 + 0.03 * np.sin(2 * t), np.zeros(t.size)]
+    x, y = eight[:, 0], eight[:, 1]
+    area = 0.5 * (x * np.roll(y, -1) - np.roll(x, -1) * y).sum()
+    assert 0 < abs(area) < 1e-4  # all but cancelled
+    np.testing.assert_allclose(ring_offset(eight, range(t.size), (0.1, 0.2)), [0.0, 0.0],
+                               atol=0.002)  # fmt: skip
 
 
 def test_the_ring_oracle_steers_the_team_onto_the_ring_and_goes_down_when_centred():

@@ -101,17 +101,27 @@ def ring_offset(positions: np.ndarray, neck_ring, axis_xy) -> np.ndarray:
 
     The ring's vertices, projected on the table plane in their order round the collar, make a
     polygon; its area centroid (the shoelace formula) does not lean towards where the vertices
-    are denser. A degenerate (zero-area) ring gives its vertices' mean.
+    are denser. A folded ring's projection crosses itself, and its signed area can all but
+    cancel: the area centroid then lies anywhere (measured, 5 m off a 0.4 m collar). Where it
+    falls outside the ring's bounding box the centroid of the ring's outline stands in (each
+    edge's midpoint weighted by its length), which does not lean towards dense vertices either.
     """
     ring = np.asarray(positions, dtype=float)[np.asarray(neck_ring, dtype=int), :2]
     x, y = ring[:, 0], ring[:, 1]
     xn, yn = np.roll(x, -1), np.roll(y, -1)
     cross = x * yn - xn * y
     area = 0.5 * cross.sum()
-    if abs(area) < 1e-12:
-        centroid = ring.mean(axis=0)
-    else:
+    centroid = None
+    if abs(area) > 1e-12:
         centroid = np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * area)
+        if np.any(centroid < ring.min(axis=0)) or np.any(centroid > ring.max(axis=0)):
+            centroid = None
+    if centroid is None:  # degenerate: the outline's centroid
+        length = np.hypot(xn - x, yn - y)
+        mid = 0.5 * (ring + np.c_[xn, yn])
+        centroid = (mid * length[:, None]).sum(0) / max(length.sum(), 1e-12)
+        if length.sum() < 1e-12:
+            centroid = ring.mean(axis=0)
     return centroid - np.asarray(axis_xy, dtype=float)
 
 
