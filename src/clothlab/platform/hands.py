@@ -131,7 +131,8 @@ class Hand:
         caught = inside.size
         if self.cfg.patch:  # one or two vertices: a ball joint; the pads hold an area
             inside = pinch_patch(inside, q, self.world.mesh.faces, p)
-        self._turns = not (inside.size > caught and not self.cfg.patch_turns)
+        grew = inside.size > caught  # a patch round the caught vertices
+        self._turns = self.cfg.patch_turns or not grew
         v = np.array([i for i in inside if i not in held], dtype=np.int64)
         if v.size:
             self._local = (q[v] - p) @ (r if self._turns else np.eye(3))
