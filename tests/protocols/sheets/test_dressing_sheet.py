@@ -321,3 +321,17 @@ def test_the_template_recomputes_the_filled_blocks(sheets, tmp_path, recompute):
         assert cell(f"{c('I')}72") == "4/6" and cell(f"{c('I')}78") == "5/7"  # overview
     # the [bh] pg2 averages lack the template's TEXT(…, "0.00") rounding (a template defect)
     assert cell("T12").startswith("avg: 42.3333") and cell("T51") == "avg: 42.33"
+
+
+def test_the_template_picture_is_stored_once(sheets, tmp_path):
+    """The template's T-shirt picture sits at every anchor, all naming one media part."""
+    import zipfile
+
+    with template_path(get_protocol("dressing")).open("rb") as f:
+        anchors = len(openpyxl.load_workbook(f).worksheets[0]._images)
+    path = fill_template([sheets["pg2", "sh"]], tmp_path / "t3.xlsx")
+    with zipfile.ZipFile(path) as z:
+        media = [n for n in z.namelist() if n.startswith("xl/media/")]
+    assert anchors > 10 and len(media) == 1
+    assert len(openpyxl.load_workbook(path).worksheets[0]._images) == anchors
+    assert path.stat().st_size < 4 * template_path(get_protocol("dressing")).stat().st_size

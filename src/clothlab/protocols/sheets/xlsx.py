@@ -24,6 +24,7 @@ from typing import Any
 from clothlab.errors import ConfigError
 from clothlab.platform.atomic import atomic_write
 from clothlab.protocols.sheets.layout import TemplateLayout, get_layout, shift_column
+from clothlab.protocols.sheets.xlsx_media import share_media
 from clothlab.protocols.tasks import ProtocolSpec, get_protocol
 
 
@@ -240,4 +241,9 @@ def fill_template(sheets: list[dict[str, Any]], out_path: str | os.PathLike[str]
     _check_template(ws, layout, spec)
     _write(ws, values)
     wb.calculation.fullCalcOnLoad = True  # spreadsheet programs recompute every formula on open
-    return atomic_write(out_path, lambda tmp: wb.save(tmp))
+
+    def save(tmp: Path) -> None:
+        wb.save(tmp)
+        share_media(tmp)
+
+    return atomic_write(out_path, save)
