@@ -446,10 +446,8 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
     Returns:
         The canonical score sheet.
     """
-    import shutil
-    from functools import partial
-
     from clothlab.platform.executors import get_executor
+    from clothlab.platform.folder_lock import folder_lock
 
     out = Path(out)
     pool = get_executor(executor, cfg.workers, address)  # refuse bad settings before writing
@@ -459,6 +457,16 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
                           "executor with one worker")  # fmt: skip
     if device is not None and batch == 1:
         raise ConfigError("a device is for batched trials (batch > 1)")
+    with folder_lock(out, "run folder"):
+        return _run_subtask(cfg, out, overwrite, progress, pool, executor, batch, device)
+
+
+def _run_subtask(cfg: RunCfg, out: Path, overwrite: bool, progress, pool, executor: str,
+                 batch: int, device: str | None) -> dict[str, Any]:  # fmt: skip
+    """:func:`run_subtask` once its settings are checked and the run folder is locked."""
+    import shutil
+    from functools import partial
+
     if overwrite and (out / "trials").exists():
         shutil.rmtree(out / "trials")
     _check_run_file(out, cfg, overwrite)

@@ -201,14 +201,23 @@ def collect(out_dir: Path, samples: Sequence[TextileSampleCfg], cfg: ExperimentC
     Returns:
         The reports of the samples run now (finished ones are skipped).
     """
+    from clothlab.platform.executors import get_executor
+    from clothlab.platform.folder_lock import folder_lock
+
+    out_dir = Path(out_dir)
+    pool = get_executor(executor, workers, address)  # refuse bad settings before writing
+    with folder_lock(out_dir, "collection folder"):
+        return _collect(out_dir, samples, cfg, workers, show_progress, executor, pool)
+
+
+def _collect(out_dir: Path, samples: Sequence[TextileSampleCfg], cfg: ExperimentCfg,
+             workers: int, show_progress: bool, executor: str,
+             pool) -> list[SampleReport]:  # fmt: skip
+    """:func:`collect` once its settings are checked and the folder is locked."""
     from functools import partial
 
     from tqdm import tqdm
 
-    from clothlab.platform.executors import get_executor
-
-    out_dir = Path(out_dir)
-    pool = get_executor(executor, workers, address)  # refuse bad settings before writing
     _check_or_write_meta(out_dir, cfg)
     todo = [s for s in samples if not sample_path(out_dir, s.sample_id).is_file()]
     per_sample = len(action_schedule(cfg.reps, cfg.regrasp_every))
