@@ -4,7 +4,8 @@
 # session (they outlive this call while the machine stays held) and later calls of
 # collect_dressing_cpu.sh copy the finished trials back. Installs the robot stack carried in five
 # earlier calls (prepare_trials.sh) plus .gpu/t6, as run_trials.sh does.
-#   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd ..."  STRATEGY:HEAD:START each, 5 workers each
+#   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd:2 ..."  STRATEGY:HEAD:START[:WORKERS] each
+#   (WORKERS: trial processes of that run, default $WORKERS or 5)
 #   WAIT=S  seconds to wait (collecting) before this call returns
 set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
@@ -26,10 +27,10 @@ rm -rf /tmp/cl && mkdir -p /tmp/cl /tmp/runs && cp -r $REPO/src /tmp/cl/ && cd /
 log "installed; $(OMP_NUM_THREADS= nproc) cores"
 PYTHONPATH=/tmp/cl/src python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
 for spec in ${RUNS}; do
-  IFS=: read -r strategy head start <<< "$spec"
+  IFS=: read -r strategy head start workers <<< "$spec"
   name=$strategy-$head-$start
   PYTHONPATH=/tmp/cl/src setsid nohup python3 -m clothlab.cli.main protocol run dressing \
-    --strategy $strategy --head $head --start $start --trials 5 --workers ${WORKERS:-5} --quiet \
+    --strategy $strategy --head $head --start $start --trials 5 --workers ${workers:-${WORKERS:-5}} --quiet \
     --out /tmp/runs/$name > /tmp/runs/$name.log 2>&1 < /dev/null &
   log "started $name"
 done
