@@ -812,3 +812,42 @@ def test_the_first_move_goes_up_then_across_without_widening_the_collar():
     episode.move_path = unreachable
     s._approach(trial, centre, opening, 0.0)
     assert events == ["approach_joint_space"] and len(goes) == 1
+
+
+@pytest.mark.parametrize(
+    ("reach_x", "expected", "moved"),
+    [(9.0, 0.50, False), (0.30, 0.30, True), (-1.0, 0.50, False)],  # all, up to 0.30, none
+)
+def test_the_pile_is_pinched_nearest_its_middle_where_the_left_hand_reaches(
+    monkeypatch, reach_x, expected, moved
+):
+    """cr's GR1: the middle of the seen shirt if the hand reaches it, else the reachable pixel
+    nearest it (the pinch, the pose above it and the carry's lift must be), else the middle."""
+    from types import SimpleNamespace
+
+    from clothlab.protocols.baselines import vision
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    seen = np.c_[np.linspace(0.0, 1.0, 101), np.zeros(101)]  # a strip of pixels, middle 0.5
+    monkeypatch.setattr(vision, "cloth_points", lambda obs: seen)
+    s, events, asked = StrategyDressing(), [], []
+
+    def reachable(poses):
+        (p,) = poses.values()
+        asked.append(p)
+        return p[0] <= reach_x + 1e-9
+
+    trial = SimpleNamespace(
+        observe=lambda: None,
+        grasp_poses=lambda points: dict(points),
+        episode=SimpleNamespace(reachable=reachable,
+                                event=lambda kind, **d: events.append((kind, d))),
+    )  # fmt: skip
+    xy = s._pile_point(trial, 0.8)
+    assert xy[0] == pytest.approx(expected, abs=1.0 / s.pile_reach_tries + 0.01)
+    assert any(kind == "pile_point_in_reach" for kind, _ in events) == moved
+    lift = 0.8 - s.pile_pinch_height_m + s.carry_lift_m  # the carry's first waypoint
+    heights = {round(float(p[2]), 6) for p in asked}
+    assert heights <= {0.8, round(0.8 + s.approach_m, 6), round(lift, 6)}
+    assert round(lift, 6) in heights
+    assert len(asked) <= 3 * (s.pile_reach_tries + 1)

@@ -126,6 +126,10 @@ class Episode:
         """Plan and execute a synchronised move of the targeted tool centre points."""
         self._run(self.motion.plan(targets, frozen), sorted(targets))
 
+    def reachable(self, targets, frozen=()) -> bool:
+        """Whether the team could move to ``targets`` from here (:meth:`TeamMotion.reachable`)."""
+        return self.motion.reachable(targets, frozen)
+
     def drive(self, goals, hold=(), **limits) -> None:
         """Drive mobile bases to ``goals`` (:meth:`TeamMotion.plan_drive`).
 

@@ -72,6 +72,14 @@ class TeamMotion:
         """Current joint positions of a member's arm (``spec.arm_joints`` order)."""
         return self.ik.arm_q(self.qpos, prefix)
 
+    def reachable(self, targets: Mapping[str, Pose], frozen=()) -> bool:
+        """Whether one IK solve from the current joints reaches ``targets`` (nothing moves).
+
+        The test :meth:`plan` makes before it plans, so a True here is a keyframe :meth:`plan`
+        accepts from the same joints.
+        """
+        return self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases}).converged
+
     def plan(self, targets: Mapping[str, Pose], frozen=()) -> float:
         """Plan a synchronised motion of the targeted members to ``targets``; returns its duration.
 

@@ -255,6 +255,11 @@ class StrategyDressing(Strategy):
     """ft, fd: GR1 closes with the tool centre point this far above the table top [m] ..."""
     pile_pinch_height_m = 0.025
     """... cr: this far, into the crumpled pile (the fingers pass through cloth) [m]."""
+    pile_reach_tries = 40
+    """cr: at most this many shirt pixels are tried for a pinch in the left hand's reach [-]."""
+    carry_lift_m = 0.25
+    """cr, ft, fd: the carry's first move lifts the pinch straight up to this height over the
+    table top [m]."""
     approach_points = 3
     """MAN's first move goes up, then across, through this many waypoints each [-]. The hands
     stop at every waypoint (the pip build of ruckig), so more waypoints slow the move: with 8
@@ -736,7 +741,8 @@ class StrategyDressing(Strategy):
         table_z = ep.world.cfg.table.height_m
         with trial.phase("GR1", 0):
             if trial.start == "cr":  # the pile's middle, seen from above (its colour is known)
-                xy, z = self._pile_point(trial), table_z + self.pile_pinch_height_m
+                z = table_z + self.pile_pinch_height_m
+                xy = self._pile_point(trial, z)
             else:  # the collar's neck point on the left robot's side (−x)
                 centre, yaw = trial.knowledge.cloth_pose()
                 xy = predicted_neck_point(shirt, trial.start, centre, yaw, -1.0)
@@ -755,16 +761,38 @@ class StrategyDressing(Strategy):
             ep.wait(self.setup.settle_s)
         return True
 
-    def _pile_point(self, trial: TrialRun) -> np.ndarray:
-        """cr: the shirt pixel nearest the centre of all the shirt's pixels in the top view."""
+    def _pile_point(self, trial: TrialRun, z: float) -> np.ndarray:
+        """cr: the seen shirt's middle, or the shirt pixel nearest it that the left hand reaches.
+
+        A pixel is reached when the pinch at height ``z``, the pose ``approach_m`` above it and
+        the carry's lift over it are (:meth:`Episode.reachable`). The middle itself first; a
+        pile that slid out of the left Panda's reach (measured: in 2 of 3 [sh] cr trials a GR1
+        move stopped 7.7 cm and 2.6 mm short of its target) is pinched at its nearest reachable
+        pixel, tried in order of distance from the middle (at most ``pile_reach_tries`` of
+        them, evenly spread over that order). If none is reachable, the middle (the move then
+        fails as unreachable).
+        """
         from clothlab.cloth.garment_start import DROP_XY_M
-        from clothlab.protocols.baselines.vision import cloth_points, nearest_cloth_point
+        from clothlab.protocols.baselines.vision import cloth_points
 
         obs = trial.observe()
         seen = cloth_points(obs)
         if not len(seen):
             return np.asarray(DROP_XY_M, dtype=float)  # nothing seen: where it was dropped
-        return nearest_cloth_point(obs, seen.mean(axis=0))
+        lift = self.carry_lift_m - self.pile_pinch_height_m  # the carry's first waypoint
+        middle = seen.mean(axis=0)
+        order = np.argsort(np.linalg.norm(seen - middle, axis=1), kind="stable")
+        step = max(1, len(order) // self.pile_reach_tries)
+        for k in (order[0], *order[step::step]):
+            point = np.array([*seen[k], z])
+            ups = (lift, self.approach_m, 0.0)
+            poses = [trial.grasp_poses({"left": point + up * _Z}) for up in ups]
+            if all(trial.episode.reachable(pose) for pose in poses):
+                if k != order[0]:
+                    shift = float(np.linalg.norm(seen[k] - seen[order[0]]))
+                    trial.episode.event("pile_point_in_reach", phase="GR1", shift_m=shift)
+                return seen[k]
+        return seen[order[0]]
 
     def _carry_to_hold(self, trial: TrialRun, picked, table_z: float, shirt) -> None:
         """From the pinch to the pg1 hold (the setup's), the shirt kept off the head.
@@ -789,7 +817,7 @@ class StrategyDressing(Strategy):
         lift = min(shirt.length_m + setup.hold_clearance_m, setup.hold_height_max_m)
         hold = np.array([*setup.hold_centre_xy_m, base_z + lift])
         path = [
-            (picked[0], picked[1], table_z + 0.25),
+            (picked[0], picked[1], table_z + self.carry_lift_m),
             (x_side, min(picked[1], 0.15), table_z + 0.40),
             (x_side, 0.06, high),
             (x_side, hold[1], high),
