@@ -86,7 +86,6 @@ def test_gr1_pinch_and_carry_are_in_reach_and_gr2s_blind_pose_beside_the_hold(mo
     from clothlab.cloth.garment_start import DROP_XY_M, LAYOUT_CENTRE_XY_M
     from clothlab.protocols.baselines.dressing import StrategyDressing
     from clothlab.robots.motion import grasp_pose
-    from clothlab.robots.motion import leaning_down_pose as team_pose
 
     s, team, z = StrategyDressing(), motion.team, motion.table_z
     table = TableCfg(1.40, 1.20, z, enforce_protocol_ranges=False)
@@ -107,5 +106,4 @@ def test_gr1_pinch_and_carry_are_in_reach_and_gr2s_blind_pose_beside_the_hold(mo
     q = _chain(motion, targets, motion.qpos)
     q = _chain(motion, [{"left": hold}], q)
     held = np.asarray(hold.position_m)
-    _chain(motion, [{"right": team_pose(t, [-1.0, 0, 0], s.tilt_rad)}
-                    for t in s.second_collar_targets(held, SHIRT)], q)  # fmt: skip
+    _chain(motion, [{"right": pose} for pose in s.second_collar_poses(held, SHIRT, start)], q)

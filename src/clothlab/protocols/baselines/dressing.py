@@ -48,6 +48,7 @@ illumination (6 of 6 for pg2, pg1 and cr), and the T-shirt's position on the tab
 from __future__ import annotations
 
 import contextlib
+from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
@@ -67,6 +68,40 @@ HAND_CAPSULE_RADIUS_M = 0.05
 #: Half-thickness of the fingers across the formation, at the tool centre point [m].
 FINGER_HALF_WIDTH_M = 0.012
 _Z = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class BlindPinch:
+    """GR2's pre-defined pinch of the other neck point, relative to the left hand."""
+
+    offset_a: tuple[float, float, float]
+    """The pinch's offset from the left hand's tool centre point, in neck widths A (x, y, z)."""
+    inward: tuple[float, float, float] = (-1.0, 0.0, 0.0)
+    """The horizontal direction the right hand leans towards (its wrist out the other way) and
+    closes its fingers across (:func:`~clothlab.robots.motion.leaning_down_pose`)."""
+    tilt_rad: float | None = None
+    """The lean from pointing down [rad]; None: the strategy's ``tilt_rad``."""
+    along_axis: bool = False
+    """Come in along the tool's own axis; else straight down from above."""
+
+
+#: GR2's blind pinch per start (pg1's for a start without its own), measured on the coarse
+#: ``hm-s`` with Task 3's patch pinch where the held shirt's other neck point comes to rest
+#: (``benchmarks/dressing_gr2_hang.py`` on recordings made with ``--snapshot-every``).
+#: pg1: see :meth:`StrategyDressing.second_collar_targets`. ft: GR1's patch, caught lying flat,
+#: keeps that orientation through the carry to the same hold, and the collar hangs under the
+#: hand as a loop with the other neck point at its bottom: (−0.27, −0.19, −0.88) A from the
+#: hand, at rest from GR2's start on (seed 0 trial 1, within 0.02 A from 9.9 s to 12.5 s). pg1's
+#: pinch missed it by 1.07 A and caught nothing in 5 of 5 [sh] and 2 of 2 [bh] ft trials. The
+#: right hand cannot come down onto it from above (its body would meet the left hand, 14 cm
+#: above: out of reach by 6–8 cm at the strategy's 0.5 rad lean); leaning 1.3 rad towards
+#: (−1, −0.5, 0) it comes in along its axis, in reach from the hold of both layouts with
+#: 0.1 rad to spare (1.1 rad: out of reach by 1.2 cm). cr (the pile pinched at
+#: its middle, not at a neck point) has no repeatable hang and takes pg1's.
+GR2_PINCHES: dict[str, BlindPinch] = {
+    "pg1": BlindPinch((0.78, 0.0, -0.82)),
+    "ft": BlindPinch((-0.27, -0.19, -0.88), (-1.0, -0.5, 0.0), 1.3, along_axis=True),
+}
 
 
 def centring_move(left: float, right: float, gain_m: float) -> float:
@@ -827,9 +862,26 @@ class StrategyDressing(Strategy):
 
     # -- pg1 --------------------------------------------------------------------------------------
 
+    def second_collar_poses(self, held, shirt, start: str = "pg1") -> list[Pose]:
+        """GR2's blind right-hand poses from the left hand's position: the approach, the pinch.
+
+        The pinch of :data:`GR2_PINCHES` ``[start]`` (pg1's for a start without its own),
+        approached from 6 cm above or, ``along_axis``, 6 cm back along the tool's axis.
+        """
+        pinch_cfg = GR2_PINCHES.get(start, GR2_PINCHES["pg1"])
+        tilt = self.tilt_rad if pinch_cfg.tilt_rad is None else pinch_cfg.tilt_rad
+        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.asarray(pinch_cfg.offset_a)
+        inward = np.asarray(pinch_cfg.inward, dtype=float)
+        if pinch_cfg.along_axis:
+            axis = np.sin(tilt) * inward / np.linalg.norm(inward) - np.cos(tilt) * _Z
+            above = pinch - 0.06 * axis
+        else:
+            above = pinch + 0.06 * _Z
+        return [team_pose(p, inward, tilt) for p in (above, pinch)]
+
     @staticmethod
     def second_collar_targets(held, shirt) -> tuple[np.ndarray, np.ndarray]:
-        """GR2's blind tool positions, from the left hand's: above the pinch, and the pinch [m].
+        """pg1's GR2 tool positions, from the left hand's: above the pinch, and the pinch [m].
 
         Hung from one neck point, the shirt swings and its collar sags. Measured on the coarse
         ``hm-s`` pg1 start of the ``pedestals`` layout with Task 3's patch pinch
@@ -843,7 +895,8 @@ class StrategyDressing(Strategy):
         so no blind pose could meet the point: the pinch at (0.40, −0.30, −0.92) A, set from a
         spinning shirt's earlier swing, caught nothing in 3 of 3 trials per head that day.)
         """
-        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.array([0.78, 0.0, -0.82])
+        offset = np.asarray(GR2_PINCHES["pg1"].offset_a)
+        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * offset
         return pinch + 0.06 * _Z, pinch
 
     def _second_collar(self, trial: TrialRun, shirt) -> bool:
@@ -852,8 +905,7 @@ class StrategyDressing(Strategy):
             trial.episode.wait(self.gr2_wait_s)  # the hanging shirt's swing dies down
             held = trial.observe().tool_positions_m["left"]
             try:
-                for target in self.second_collar_targets(held, shirt):
-                    pose = team_pose(target, [-1.0, 0, 0], self.tilt_rad)  # wrist out at +x
+                for pose in self.second_collar_poses(held, shirt, trial.start):
                     trial.episode.move({"right": pose})
             except ClothlabError as error:
                 trial.episode.event("unreachable", phase="GR2", segment=0, error=str(error))
