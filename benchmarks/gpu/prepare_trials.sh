@@ -7,6 +7,9 @@
 # of the versions in requirements.lock). Then, in quick succession, six calls:
 #   carry [".gpu/tK"]:  mkdir -p $HOME/wp && cp .gpu/tK/* $HOME/wp/      (K = 1 … 5)
 #   carry [".gpu/t6"]:  bash benchmarks/gpu/run_trials.sh
+# The working tree travels with every call and counts towards the 64 MiB: since the committed
+# results passed ~40 MB (2026-12-24), move benchmarks/results aside for these calls (e.g.
+# `mv benchmarks/results /work/hidden_results`, and back afterwards); nothing run there reads it.
 set -euo pipefail
 W=.gpu/tw; D=.gpu/dl2
 rm -rf .gpu/t1 .gpu/t2 .gpu/t3 .gpu/t4 .gpu/t5 .gpu/t6 .gpu/dmc && mkdir -p .gpu/t1 .gpu/t2 .gpu/t3 .gpu/t4 .gpu/t5 .gpu/t6
