@@ -6,7 +6,7 @@ fd) the shirt hangs from a patch caught lying on the table, so it may hang other
 dressing trials' ``recording.h5`` files made with ``--snapshot-every S`` and prints, for every
 snapshot from GR2's start to its close, the other neck point's offset from the held one (the
 one GR1 pinched; pg1: the setup's left neck point; x, y, z in A), the offset's azimuth and the
-pinch target's distance from it [A].
+distance from it of the start's blind pinch (``GR2_PINCHES``) [A].
 
 Usage: ``python benchmarks/dressing_gr2_hang.py REC [REC ...] [--json FILE]``.
 """
@@ -26,7 +26,6 @@ def gr2_hang(path: Path) -> dict:
     from clothlab.cloth.resolution import get_resolution
     from clothlab.cloth.tshirt import get_tshirt, tshirt_mesh_for
     from clothlab.platform.recording import read_recording
-    from clothlab.protocols.baselines.dressing import StrategyDressing
 
     rec = read_recording(path)
     meta = rec.meta
@@ -52,7 +51,9 @@ def gr2_hang(path: Path) -> dict:
     closes = [e.time_s for e in rec.events if e.kind == "close" and e.time_s >= t0
               and e.detail.get("member") == "right"]  # fmt: skip
     t1 = closes[0] if closes else t0 + 10.0
-    _, pinch = StrategyDressing.second_collar_targets(np.zeros(3), _Unit())
+    from clothlab.protocols.baselines.dressing import GR2_PINCHES
+
+    pinch = np.asarray(GR2_PINCHES.get(meta["start"], GR2_PINCHES["pg1"]).offset_a)
     rows = []
     for t, pos in zip(rec.snapshots_time_s, rec.snapshots_positions, strict=True):
         if t0 - 1e-6 <= t <= t1 + 1e-6:
@@ -63,10 +64,6 @@ def gr2_hang(path: Path) -> dict:
     return {"recording": str(path), "start": meta.get("start"), "gr2": True,
             "gr2_start_s": t0, "right_close_s": closes[0] if closes else None,
             "target_A": pinch.tolist(), "snapshots": rows}  # fmt: skip
-
-
-class _Unit:
-    neck_width_m = 1.0  # targets in units of A
 
 
 def main() -> None:

@@ -96,7 +96,10 @@ class BlindPinch:
 #: right hand cannot come down onto it from above (its body would meet the left hand, 14 cm
 #: above: out of reach by 6–8 cm at the strategy's 0.5 rad lean); leaning 1.3 rad towards
 #: (−1, −0.5, 0) it comes in along its axis, in reach from the hold of both layouts with
-#: 0.1 rad to spare (1.1 rad: out of reach by 1.2 cm). cr (the pile pinched at
+#: 0.1 rad to spare (1.1 rad: out of reach by 1.2 cm). It caught the point in that trial; in
+#: trial 2 (another placement and yaw within the start's jitter) the loop fell the other way,
+#: (0.30, −0.10, −0.97) A, 0.59 A from the pinch, and it caught nothing: one seed's hang was
+#: not the start's. cr (the pile pinched at
 #: its middle, not at a neck point) has no repeatable hang and takes pg1's.
 GR2_PINCHES: dict[str, BlindPinch] = {
     "pg1": BlindPinch((0.78, 0.0, -0.82)),
