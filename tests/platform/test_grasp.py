@@ -87,7 +87,7 @@ def test_pads_between_vertices_pinch_the_triangle_they_close_on():
 
 def test_a_patch_pinch_holds_a_caught_vertexs_one_ring():
     """``GraspCfg.patch``: one or two caught vertices gain the one-ring of the one nearest the
-    tool; none, or a face's three, stay as they are."""
+    tool; none, or three and more, stay as they are."""
     from clothlab.cloth.mesh import rectangle_mesh
     from clothlab.platform.grasp import pinch_patch
 
@@ -100,32 +100,9 @@ def test_a_patch_pinch_holds_a_caught_vertexs_one_ring():
     other = int(ring[ring != v][0])  # two caught: the ring of the one nearer the tool
     got = pinch_patch(np.array([other, v]), q, mesh.faces, q[v] + [0.001, 0.0, 0.0])
     np.testing.assert_array_equal(got, np.union1d(ring, [other]))
-    face = np.sort(mesh.faces[(mesh.faces == v).any(axis=1)][0])  # a surface: kept as it is
-    np.testing.assert_array_equal(pinch_patch(face, q, mesh.faces, q[v]), face)
+    three = np.array(sorted(ring[:3]))
+    np.testing.assert_array_equal(pinch_patch(three, q, mesh.faces, q[v]), three)
     assert pinch_patch(np.zeros(0, dtype=np.int64), q, mesh.faces, q[v]).size == 0
-
-
-def test_stacked_layers_caught_along_a_line_gain_the_ring():
-    """Three or more caught vertices along a line (layers stacked at one point: a hinge) gain
-    the one-ring of the one nearest the tool; spread over an area they do not."""
-    from clothlab.cloth.mesh import rectangle_mesh
-    from clothlab.platform.grasp import pinch_patch
-
-    mesh = rectangle_mesh(0.5, 0.5, 5)
-    q = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
-    v = int(np.argmin(np.linalg.norm(q - [0.2, 0.2, 0.0], axis=1)))
-    ring = np.unique(mesh.faces[(mesh.faces == v).any(axis=1)])
-    far = np.argsort(np.linalg.norm(q - q[v], axis=1))[-3:]  # three vertices far away …
-    stacked = q.copy()
-    stacked[far] = q[v] + np.array([[0.001, 0.0, 0.003], [0.0, 0.001, 0.006], [0.0, 0.0, 0.009]])
-    caught = np.sort(np.r_[v, far])  # … moved onto a vertical line through v: four layers
-    got = pinch_patch(caught, stacked, mesh.faces, stacked[v] - [0.0, 0.0, 0.002])  # v nearest
-    np.testing.assert_array_equal(got, np.union1d(caught, ring))
-    cell = np.sort(np.unique(mesh.faces[(mesh.faces == v).any(axis=1)][:2]))  # two faces: area
-    np.testing.assert_array_equal(pinch_patch(cell, q, mesh.faces, q[v]), cell)
-    row = ring[np.abs(q[ring, 1] - q[v, 1]) < 1e-9]  # the ring's vertices in v's row: a line
-    assert row.size == 3
-    np.testing.assert_array_equal(pinch_patch(row, q, mesh.faces, q[v]), ring)
 
 
 def test_a_patch_never_takes_what_another_hand_holds():

@@ -195,7 +195,7 @@ def test_a_dressing_ft_run_settled_the_old_way_is_refused(tmp_path):
     folder = tmp_path / "fd"
     folder.mkdir()
     (folder / "run.json").write_text(json.dumps({"config": fd.to_dict(), "seeds": {},
-                                                 PINCH: "patch2"}))  # fmt: skip
+                                                 PINCH: "patch"}))  # fmt: skip
     _check_run_file(folder, fd, overwrite=False)  # resumes: no error
 
 
@@ -232,24 +232,6 @@ def test_every_task_names_its_pinch_and_a_run_of_another_pinch_is_refused(tmp_pa
         _check_run_file(tmp_path, towel, overwrite=False)
     _check_run_file(tmp_path, towel, overwrite=True)
     assert json.loads((tmp_path / "run.json").read_text())[PINCH] == "pads"
-
-
-def test_a_dressing_run_of_the_first_patch_rule_is_refused(tmp_path):
-    """``patch`` (2026-12-24 evening) held stacked layers caught along a line as a hinge; this
-    code's ``patch2`` adds the ring there, so such a run is not continued."""
-    import json
-
-    from clothlab.protocols.runner import GARMENT_SETTLE, _check_run_file
-
-    cfg = RunCfg(task="dressing", start="fd", object_name="hm-s", strategy="dressing", head="sh")
-    (tmp_path / "run.json").write_text(json.dumps({"config": cfg.to_dict(), "seeds": {},
-                                                   GARMENT_SETTLE: "self-contact",
-                                                   PINCH: "patch"}))  # fmt: skip
-    with pytest.raises(ConfigError, match="stacked layers"):
-        _check_run_file(tmp_path, cfg, overwrite=False)
-    _check_run_file(tmp_path, cfg, overwrite=True)
-    assert json.loads((tmp_path / "run.json").read_text())[PINCH] == "patch2"
-    _check_run_file(tmp_path, cfg, overwrite=False)
 
 
 def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resumed, tmp_path):

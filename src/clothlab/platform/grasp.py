@@ -47,13 +47,13 @@ class GraspCfg:
     vertices of the triangle the pads close on (a mesh coarser than the pads has no vertex in
     most pinches; the whole triangle is then held rigidly — stiffer than a real pinch)."""
     patch: bool = False
-    """A pinch holds an area: where the closing volume holds one or two vertices, or more along a
-    line (stacked layers), the mesh neighbours of the one nearest the tool centre point (its
-    one-ring, about one cell round it) are held with them (:func:`pinch_patch`). One held vertex is
-    a ball joint that carries no torque: a T-shirt hung from one such pinch spun about the vertical
-    at a steady 13°/s for the 16 s measured, where a real pinch's pads stop the turn; held by its
-    one-ring it came to rest within 3 s (docs/robots.md, grasping). Off by default: the score sheets
-    of Tasks 1 and 2 and the textile datasets were made without it."""
+    """A pinch holds an area: where the closing volume holds one or two vertices, the mesh
+    neighbours of the one nearest the tool centre point (its one-ring, about one cell round it)
+    are held with them (:func:`pinch_patch`). One held vertex is a ball joint that carries no
+    torque: a T-shirt hung from one such pinch spun about the vertical at a steady 13°/s for
+    the 16 s measured, where a real pinch's pads stop the turn; held by its one-ring it came to
+    rest within 3 s (docs/robots.md, grasping). Off by default: the score sheets of Tasks 1 and
+    2 and the textile datasets were made without it."""
     patch_turns: bool = False
     """Whether a patch (``patch``) turns with the hand. False: it follows the tool centre
     point's position and keeps the orientation it was caught in: a one-ring of a coarse mesh is
@@ -147,37 +147,17 @@ def pinch_patch(inside: np.ndarray, positions: np.ndarray, faces: np.ndarray,
                 tool_p: np.ndarray) -> np.ndarray:  # fmt: skip
     """``GraspCfg.patch``'s pinch: the vertex indices it holds.
 
-    A pinch that does not span an area gets the one-ring of its vertex nearest ``tool_p``
-    (sorted): one or two vertices, or three and more lying along a line (stacked layers of a
-    folded or crumpled shirt, caught where the pads close on the fold; a line of held points is
-    a hinge). "Along a line": their spread across the line (the rms distance from it) is under
-    :data:`LINE_SPREAD_FRACTION` of the one-ring's own. Any other pinch (none, or a surface) is
-    returned as it is. (Until 2026-12-24 late three or more vertices never got a ring; the
-    folded shirt of fd, held by three stacked vertices, then turned about the hand at 12°/s.)
+    A pinch of one or two vertices gets the one-ring of the one nearest ``tool_p`` (sorted);
+    any other pinch (none, or three and more, as a surface triangle) is returned as it is. The
+    rule counts vertices, not their spread: three caught vertices of stacked layers, as in a
+    crumpled pile, get no ring.
     """
     inside = np.asarray(inside, dtype=np.int64)
-    if inside.size == 0:
+    if not 1 <= inside.size < 3:
         return inside
-    faces = np.asarray(faces)
     centre = inside[np.argmin(np.linalg.norm(positions[inside] - tool_p, axis=1))]
-    ring = np.unique(faces[(faces == centre).any(axis=1)])
-    if inside.size >= 3 and _cross_spread(positions[inside]) >= (
-        LINE_SPREAD_FRACTION * _cross_spread(positions[ring])
-    ):
-        return inside
+    ring = np.asarray(faces)[(np.asarray(faces) == centre).any(axis=1)].ravel()
     return np.union1d(inside, ring).astype(np.int64)
-
-
-#: :func:`pinch_patch`: caught vertices whose spread across their line is under this fraction
-#: of the one-ring's lie along a line [-].
-LINE_SPREAD_FRACTION = 0.25
-
-
-def _cross_spread(points: np.ndarray) -> float:
-    """The rms distance of ``points`` from their best-fitting line [m]."""
-    centred = np.asarray(points, dtype=float) - np.mean(points, axis=0)
-    s = np.linalg.svd(centred, compute_uv=False)
-    return float(np.sqrt(np.sum(s[1:] ** 2) / len(points)))
 
 
 def slip_bound_n(gripper: GripperSpec, grip_force_n: float) -> float:

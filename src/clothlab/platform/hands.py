@@ -129,7 +129,7 @@ class Hand:
             inside = captured_surface(q, self.world.mesh.faces, p, r, self.cfg, half)
         inside = np.array([i for i in inside if i not in held], dtype=np.int64)
         caught = inside.size
-        if self.cfg.patch:  # a point or a line is a joint; the pads hold an area
+        if self.cfg.patch:  # one or two vertices: a ball joint; the pads hold an area
             inside = pinch_patch(inside, q, self.world.mesh.faces, p)
         grew = inside.size > caught  # a patch round the caught vertices
         self._turns = self.cfg.patch_turns or not grew

@@ -40,10 +40,8 @@ GARMENT_SETTLE = "garment_settle"
 self-contact; a dressing ft run without it had its shirt's panels settled inside each other)."""
 PINCH = "pinch"
 """A ``run.json`` key and a recording's meta entry: the pinch model of the trials' hands
-(:func:`patch_pinch`: ``patch2`` or ``pads``). A dressing run without it was made with
-single-vertex pinches, about which a shirt hung from one hand spins (2026-12-24 or earlier);
-one with ``patch`` gave no ring to three or more caught vertices along a line (stacked layers,
-a hinge: 2026-12-24 evening, until :data:`~clothlab.platform.grasp.LINE_SPREAD_FRACTION`)."""
+(:func:`patch_pinch`: ``patch`` or ``pads``). A dressing run without it was made with
+single-vertex pinches, about which a shirt hung from one hand spins (2026-12-24 or earlier)."""
 DRESSING_COLLAR_N_M = 300.0
 """Task 3's default neckband: a rib-knit collar band at this stretch and area stiffness, a
 fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
@@ -155,7 +153,7 @@ def patch_pinch(task: str) -> bool:
 
 
 def _pinch_name(task: str) -> str:
-    return "patch2" if patch_pinch(task) else "pads"
+    return "patch" if patch_pinch(task) else "pads"
 
 
 def trial_dir(out: Path, trial: int) -> Path:
@@ -400,13 +398,6 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
                 f"{out} holds a {cfg.task} run from 2026-12-24 or earlier, whose hands held "
                 "single vertices (a shirt hung from one hand spun about it); this code pinches "
                 "a patch and would mix the two. Use another --out (or --overwrite)"
-            )
-        if patch_pinch(cfg.task) and written.get(PINCH) == "patch":
-            raise ConfigError(
-                f"{out} holds a {cfg.task} run of 2026-12-24 evening, whose patch pinch held "
-                "stacked layers caught along a line as they were (a hinge); this code adds the "
-                "ring there and would mix the two. Finish it with the code of its run.json's "
-                "git_revision, or use another --out (or --overwrite)"
             )
         if written.get(PINCH, "pads") != _pinch_name(cfg.task):
             raise ConfigError(
