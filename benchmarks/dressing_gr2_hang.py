@@ -1,12 +1,12 @@
 """Where does the other neck point hang when GR2 pinches? Offsets from the held neck point.
 
-GR2's blind pinch (``StrategyDressing.second_collar_targets``) goes to a fixed offset from the
-left hand, in units of the neck width A, measured on the pg1 start. After GR1's carry (cr, ft,
+GR2's blind pinch (``dressing.gr2_pinch``) goes to a fixed offset from the left hand, in units
+of the neck width A, per start. After GR1's carry (cr, ft,
 fd) the shirt hangs from a patch caught lying on the table, so it may hang otherwise. This reads
 dressing trials' ``recording.h5`` files made with ``--snapshot-every S`` and prints, for every
 snapshot from GR2's start to its close, the other neck point's offset from the held one (the
 one GR1 pinched; pg1: the setup's left neck point; x, y, z in A), the offset's azimuth and the
-distance from it of the start's blind pinch (``GR2_PINCHES``) [A].
+distance from it of the start's blind pinch [A].
 
 Usage: ``python benchmarks/dressing_gr2_hang.py REC [REC ...] [--json FILE]``.
 """
@@ -26,6 +26,7 @@ def gr2_hang(path: Path) -> dict:
     from clothlab.cloth.resolution import get_resolution
     from clothlab.cloth.tshirt import get_tshirt, tshirt_mesh_for
     from clothlab.platform.recording import read_recording
+    from clothlab.protocols.baselines.dressing import gr2_pinch
 
     rec = read_recording(path)
     meta = rec.meta
@@ -51,9 +52,7 @@ def gr2_hang(path: Path) -> dict:
     closes = [e.time_s for e in rec.events if e.kind == "close" and e.time_s >= t0
               and e.detail.get("member") == "right"]  # fmt: skip
     t1 = closes[0] if closes else t0 + 10.0
-    from clothlab.protocols.baselines.dressing import GR2_PINCHES
-
-    pinch = np.asarray(GR2_PINCHES.get(meta["start"], GR2_PINCHES["pg1"]).offset_a)
+    pinch = np.asarray(gr2_pinch(meta["start"]).offset_a)
     rows = []
     for t, pos in zip(rec.snapshots_time_s, rec.snapshots_positions, strict=True):
         if t0 - 1e-6 <= t <= t1 + 1e-6:

@@ -57,9 +57,9 @@ def test_a_shirt_held_by_a_patch_rests_where_gr2_pinches():
     t, d = _hang(patch=True, seconds=3.0)
     late = t >= 2.5 - 1e-9
     assert np.ptp(_azimuth_deg(d[late])) < 2.0  # at rest (one vertex: 11° in that half second)
-    # GR2's target, from the holding hand (taken at the held vertex), in units of A
-    _, pinch = StrategyDressing.second_collar_targets(np.zeros(3), _Shirt())
-    np.testing.assert_allclose(d[-1], pinch, atol=0.05)
+    # GR2's pinch, from the holding hand (taken at the held vertex), in units of A
+    _, pinch = StrategyDressing().second_collar_poses(np.zeros(3), _Shirt(), "pg1")
+    np.testing.assert_allclose(d[-1], pinch.position_m, atol=0.05)
 
 
 @pytest.mark.slow

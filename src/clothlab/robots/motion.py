@@ -78,7 +78,11 @@ class TeamMotion:
         The test :meth:`plan` makes before it plans, so a True here is a keyframe :meth:`plan`
         accepts from the same joints.
         """
-        return self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases}).converged
+        return self._solve(targets, frozen).converged
+
+    def _solve(self, targets: Mapping[str, Pose], frozen=()):
+        """One IK solve from the current joints, the mobile bases held."""
+        return self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases})
 
     def plan(self, targets: Mapping[str, Pose], frozen=()) -> float:
         """Plan a synchronised motion of the targeted members to ``targets``; returns its duration.
@@ -86,7 +90,7 @@ class TeamMotion:
         Raises:
             UnreachableError: A target is unreachable (the IK report is in the message).
         """
-        result = self.ik.solve(targets, q0=self.qpos, frozen={*frozen, *self.held_bases})
+        result = self._solve(targets, frozen)
         if not result.converged:
             raise UnreachableError(
                 f"keyframe unreachable for {', '.join(result.unreachable) or 'the team'}: "

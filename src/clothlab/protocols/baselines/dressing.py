@@ -85,10 +85,10 @@ class BlindPinch:
     """Come in along the tool's own axis; else straight down from above."""
 
 
-#: GR2's blind pinch per start (pg1's for a start without its own), measured on the coarse
-#: ``hm-s`` with Task 3's patch pinch where the held shirt's other neck point comes to rest
+#: GR2's blind pinch per start (:func:`gr2_pinch`), measured on the coarse ``hm-s`` with Task 3's
+#: patch pinch where the held shirt's other neck point comes to rest
 #: (``benchmarks/dressing_gr2_hang.py`` on recordings made with ``--snapshot-every``).
-#: pg1: see :meth:`StrategyDressing.second_collar_targets`. ft: GR1's patch, caught lying flat,
+#: pg1: see :meth:`StrategyDressing.second_collar_poses`. ft: GR1's patch, caught lying flat,
 #: keeps that orientation through the carry to the same hold, and the collar hangs under the
 #: hand as a loop with the other neck point at its bottom: (−0.27, −0.19, −0.88) A from the
 #: hand, at rest from GR2's start on (seed 0 trial 1, within 0.02 A from 9.9 s to 12.5 s). pg1's
@@ -96,15 +96,20 @@ class BlindPinch:
 #: right hand cannot come down onto it from above (its body would meet the left hand, 14 cm
 #: above: out of reach by 6–8 cm at the strategy's 0.5 rad lean); leaning 1.3 rad towards
 #: (−1, −0.5, 0) it comes in along its axis, in reach from the hold of both layouts with
-#: 0.1 rad to spare (1.1 rad: out of reach by 1.2 cm). It caught the point in that trial; in
-#: trial 2 (another placement and yaw within the start's jitter) the loop fell the other way,
-#: (0.30, −0.10, −0.97) A, 0.59 A from the pinch, and it caught nothing: one seed's hang was
-#: not the start's. cr (the pile pinched at
-#: its middle, not at a neck point) has no repeatable hang and takes pg1's.
+#: 0.1 rad to spare (1.1 rad: out of reach by 1.2 cm). It caught the point in trials 1 and 3;
+#: in trial 2 (another placement and yaw within the start's jitter) the loop fell the other
+#: way, (0.30, −0.10, −0.97) A, 0.59 A from the pinch, and it caught nothing: one seed's hang
+#: is not the start's. cr (the pile pinched at its middle, not at a neck point) has no
+#: repeatable hang and takes pg1's.
 GR2_PINCHES: dict[str, BlindPinch] = {
     "pg1": BlindPinch((0.78, 0.0, -0.82)),
     "ft": BlindPinch((-0.27, -0.19, -0.88), (-1.0, -0.5, 0.0), 1.3, along_axis=True),
 }
+
+
+def gr2_pinch(start: str) -> BlindPinch:
+    """GR2's blind pinch after ``start``: :data:`GR2_PINCHES`, pg1's for a start without one."""
+    return GR2_PINCHES.get(start, GR2_PINCHES["pg1"])
 
 
 def centring_move(left: float, right: float, gain_m: float) -> float:
@@ -821,9 +826,9 @@ class StrategyDressing(Strategy):
         middle = seen.mean(axis=0)
         order = np.argsort(np.linalg.norm(seen - middle, axis=1), kind="stable")
         step = max(1, len(order) // self.pile_reach_tries)
+        ups = (lift, self.approach_m, 0.0)
         for k in (order[0], *order[step::step]):
             point = np.array([*seen[k], z])
-            ups = (lift, self.approach_m, 0.0)
             poses = [trial.grasp_poses({"left": point + up * _Z}) for up in ups]
             if all(trial.episode.reachable(pose) for pose in poses):
                 if k != order[0]:
@@ -868,26 +873,11 @@ class StrategyDressing(Strategy):
     def second_collar_poses(self, held, shirt, start: str = "pg1") -> list[Pose]:
         """GR2's blind right-hand poses from the left hand's position: the approach, the pinch.
 
-        The pinch of :data:`GR2_PINCHES` ``[start]`` (pg1's for a start without its own),
-        approached from 6 cm above or, ``along_axis``, 6 cm back along the tool's axis.
-        """
-        pinch_cfg = GR2_PINCHES.get(start, GR2_PINCHES["pg1"])
-        tilt = self.tilt_rad if pinch_cfg.tilt_rad is None else pinch_cfg.tilt_rad
-        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.asarray(pinch_cfg.offset_a)
-        inward = np.asarray(pinch_cfg.inward, dtype=float)
-        if pinch_cfg.along_axis:
-            axis = np.sin(tilt) * inward / np.linalg.norm(inward) - np.cos(tilt) * _Z
-            above = pinch - 0.06 * axis
-        else:
-            above = pinch + 0.06 * _Z
-        return [team_pose(p, inward, tilt) for p in (above, pinch)]
+        The pinch of :func:`gr2_pinch`, approached from 6 cm above or, ``along_axis``, 6 cm back
+        along the tool's axis.
 
-    @staticmethod
-    def second_collar_targets(held, shirt) -> tuple[np.ndarray, np.ndarray]:
-        """pg1's GR2 tool positions, from the left hand's: above the pinch, and the pinch [m].
-
-        Hung from one neck point, the shirt swings and its collar sags. Measured on the coarse
-        ``hm-s`` pg1 start of the ``pedestals`` layout with Task 3's patch pinch
+        pg1: hung from one neck point, the shirt swings and its collar sags. Measured on the
+        coarse ``hm-s`` pg1 start of the ``pedestals`` layout with Task 3's patch pinch
         (:func:`~clothlab.protocols.runner.patch_pinch`), the other neck point lies
         (0.74, 0.23, −0.79) A from the holding hand after the setup's 0.5 s, swings through
         (0.84, 0.22, −0.75) A at 1.5 s and rests at (0.78, 0.01, −0.82) A from 2.75 s on (trial
@@ -898,9 +888,16 @@ class StrategyDressing(Strategy):
         so no blind pose could meet the point: the pinch at (0.40, −0.30, −0.92) A, set from a
         spinning shirt's earlier swing, caught nothing in 3 of 3 trials per head that day.)
         """
-        offset = np.asarray(GR2_PINCHES["pg1"].offset_a)
-        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * offset
-        return pinch + 0.06 * _Z, pinch
+        pinch_cfg = gr2_pinch(start)
+        tilt = self.tilt_rad if pinch_cfg.tilt_rad is None else pinch_cfg.tilt_rad
+        pinch = np.asarray(held, dtype=float) + shirt.neck_width_m * np.asarray(pinch_cfg.offset_a)
+        inward = np.asarray(pinch_cfg.inward, dtype=float)
+        if pinch_cfg.along_axis:
+            axis = np.sin(tilt) * inward / np.linalg.norm(inward) - np.cos(tilt) * _Z
+            above = pinch - 0.06 * axis
+        else:
+            above = pinch + 0.06 * _Z
+        return [team_pose(p, inward, tilt) for p in (above, pinch)]
 
     def _second_collar(self, trial: TrialRun, shirt) -> bool:
         """GR2: the right hand pinches the right neck point from a pre-defined pose (blind)."""
