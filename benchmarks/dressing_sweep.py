@@ -4,7 +4,8 @@ Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start,
 seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
 ``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer
 the centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
-``StrategyDressing.release_lift_m`` to it, ``--jersey-stretch`` to give the shirt a softer
+``StrategyDressing.release_lift_m`` to it, ``--gr2-wait`` to let the shirt hang longer before
+GR2's pinch, ``--jersey-stretch`` to give the shirt a softer
 (or stiffer) knit, ``--collar-stretch`` to give it a rib-knit neckband, writes the trial's folder
 under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
 a trial is deterministic, so everything before the descent repeats the original trial. The
@@ -102,6 +103,13 @@ def main() -> None:
     ap.add_argument("--layout", default=None, choices=tuple(DRESSING_LAYOUTS),
                     help="RunCfg.layout (default: the run's; a run from "
                     "before 2026-12-24 was made on the table layout)")  # fmt: skip
+    ap.add_argument(
+        "--gr2-wait",
+        type=float,
+        default=None,
+        metavar="S",
+        help="GR2's wait for the hanging shirt to come to rest [s] (default 1.0)",
+    )
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -142,6 +150,10 @@ def main() -> None:
         if a.lift < 0.0:
             ap.error(f"--lift must be at least 0, got {a.lift}")
         strategy.release_lift_m = a.lift
+    if a.gr2_wait is not None:
+        if a.gr2_wait < 0.0:
+            ap.error(f"--gr2-wait must be at least 0, got {a.gr2_wait}")
+        strategy.gr2_wait_s = a.gr2_wait
     config["snapshot_every_s"] = a.snapshot_every
     if "layout" not in config:  # written before Task 3's layouts: what its keys meant then
         strategy.centre_range_m = 0.03

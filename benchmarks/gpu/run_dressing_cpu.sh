@@ -7,6 +7,9 @@
 #   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd:2 ..."  STRATEGY:HEAD:START[:WORKERS] each
 #   (WORKERS: trial processes of that run, default $WORKERS or 5)
 #   WAIT=S  seconds to wait (collecting) before this call returns
+#   ARGS="…"  more `protocol run` options for every run (e.g. --snapshot-every 0.5)
+#   A run folder under .gpu/t6/seed/NAME (NAME = STRATEGY-HEAD-START: its run.json and finished
+#   trials' result.json) is copied in first, so the run resumes it and runs only the rest.
 set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
 REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
@@ -15,7 +18,7 @@ if pgrep -f "clothlab.cli.main protocol run" >/dev/null; then
   log "runs are going: not started again (collect_dressing_cpu.sh collects them)"; exit 1
 fi
 if [ ! -f $HOME/wp/.installed ]; then
-  mkdir -p $HOME/wp && cp .gpu/t6/* $HOME/wp/ && cd $HOME/wp || exit 1
+  mkdir -p $HOME/wp && find .gpu/t6 -maxdepth 1 -type f -exec cp {} $HOME/wp/ \; && cd $HOME/wp || exit 1
   cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
   python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
   P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
@@ -29,8 +32,9 @@ PYTHONPATH=/tmp/cl/src python3 -c "import warp, newton, mujoco, mink, pinocchio,
 for spec in ${RUNS}; do
   IFS=: read -r strategy head start workers <<< "$spec"
   name=$strategy-$head-$start
+  [ -d $REPO/.gpu/t6/seed/$name ] && cp -r $REPO/.gpu/t6/seed/$name /tmp/runs/ && log "seeded $name"
   PYTHONPATH=/tmp/cl/src setsid nohup python3 -m clothlab.cli.main protocol run dressing \
-    --strategy $strategy --head $head --start $start --trials 5 --workers ${workers:-${WORKERS:-5}} --quiet \
+    --strategy $strategy --head $head --start $start --trials 5 --workers ${workers:-${WORKERS:-5}} --quiet ${ARGS:-} \
     --out /tmp/runs/$name > /tmp/runs/$name.log 2>&1 < /dev/null &
   log "started $name"
 done

@@ -851,3 +851,34 @@ def test_the_pile_is_pinched_nearest_its_middle_where_the_left_hand_reaches(
     assert heights <= {0.8, round(0.8 + s.approach_m, 6), round(lift, 6)}
     assert round(lift, 6) in heights
     assert len(asked) <= 3 * (s.pile_reach_tries + 1)
+
+
+def test_the_force_guard_acts_on_measured_forces_only():
+    """An unconverged solve's reading is no measurement: the guard neither restarts on one nor
+    keeps one, even before the trial's first measurement (until 2026-12-24 night the first
+    reading of a trial was kept whatever it was, and a 42 N unconverged one restarted an ft
+    trial three times)."""
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.strategy import Observation
+
+    def obs(newtons: float, converged: bool) -> Observation:
+        f = {"left": np.array([0.0, 0.0, newtons]), "right": np.zeros(3)}
+        return Observation(0.0, None, 0.002, (0.0, 0.0), {}, {}, f, converged, f)
+
+    class Trial:
+        def __init__(self, readings):
+            self.readings = list(readings)
+
+        def observe(self):
+            return self.readings.pop(0)
+
+    s = StrategyDressing()
+    s._last_forces = None
+    readings = [(42.0, False), (30.0, False), (3.0, True), (50.0, False), (20.0, True)]
+    trial = Trial(obs(*r) for r in readings)
+    assert not s._too_strong(trial)  # no measurement yet: nothing to act on
+    assert s._forces(trial) is None
+    assert not s._too_strong(trial)  # 3 N measured
+    assert not s._too_strong(trial)  # 50 N unconverged: the 3 N stays
+    assert s._last_forces["left"][2] == pytest.approx(3.0)
+    assert s._too_strong(trial)  # 20 N measured: over the 15 N limit

@@ -429,19 +429,29 @@ class StrategyDressing(Strategy):
                 return
             centre = up
 
-    def _forces(self, trial: TrialRun, obs=None) -> dict[str, np.ndarray]:
+    def _forces(self, trial: TrialRun, obs=None) -> dict[str, np.ndarray] | None:
         """The estimated end-effector forces, the last ones that were measurements.
+
+        Only a converged solve's reading (or one with nothing held) is a measurement; an
+        unconverged one is never used, as for the recorded forces and the slips. None until the
+        trial's first measurement.
 
         ``obs``: an observation made now, if one is at hand (each one renders the top view).
         """
         obs = trial.observe() if obs is None else obs
-        if obs.forces_converged or self._last_forces is None:
+        if obs.forces_converged:
             self._last_forces = obs.ee_force_world_N or obs.wrist_force_world_N
         return self._last_forces
 
     def _too_strong(self, trial: TrialRun, obs=None) -> bool:
-        forces = self._forces(trial, obs).values()
-        return any(np.linalg.norm(f) > self.force_limit_n for f in forces)
+        """Whether the last measured force on either hand exceeds ``force_limit_n``.
+
+        False before the trial's first measurement.
+        """
+        forces = self._forces(trial, obs)
+        return forces is not None and any(
+            np.linalg.norm(f) > self.force_limit_n for f in forces.values()
+        )
 
     def _lowest(self, head, table_z: float, centre_xy, opening: float) -> float:
         """The lowest tool height at which neither hand comes within ``clearance_m`` of the head."""
@@ -480,7 +490,8 @@ class StrategyDressing(Strategy):
         else:
             self._go(trial, centre, opening, yaw)
         trial.episode.wait(self.step_s)
-        base = {m: f.copy() for m, f in self._forces(trial).items()}
+        base = self._forces(trial)  # None before the first measurement: compared once it comes
+        base = None if base is None else {m: f.copy() for m, f in base.items()}
         ring = crown + 0.5 * shirt.front_drop_m  # the hands' height with the ring at the crown
         touched = False
         while centre[2] > ring + 1e-6:  # 2. down: the head meets the hem, rises in the shirt
@@ -489,7 +500,14 @@ class StrategyDressing(Strategy):
             trial.episode.wait(self.step_s)  # read the forces at rest, not while moving
             obs = trial.observe()
             f = self._forces(trial, obs)
-            if not touched and any(abs(f[m][2] - base[m][2]) > self.contact_force_n for m in f):
+            if base is None and f is not None:  # the first measurement of this attempt
+                base = {m: v.copy() for m, v in f.items()}
+            if (
+                not touched
+                and base is not None
+                and f is not None
+                and any(abs(f[m][2] - base[m][2]) > self.contact_force_n for m in f)
+            ):
                 trial.episode.event("head_contact", z_m=float(centre[2]))
                 touched = True
             if self._too_strong(trial, obs):
