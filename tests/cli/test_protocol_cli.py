@@ -25,6 +25,19 @@ def test_protocol_run_writes_the_score_sheets(tmp_path, capsys):
     assert "score_sheet.html" in out and "GR2 0 %" in out
     sheet = json.loads((tmp_path / "score_sheet.json").read_text())
     assert sheet["start"] == "pg1" and sheet["trials"][0]["segments"][0]["phases"]["GR1"] is None
+    # the run beside Paper C's rows: printed, then written as CSV
+    assert main(["protocol", "compare", str(tmp_path)]) == 0
+    table = capsys.readouterr().out.splitlines()
+    assert table[0].startswith("| run | task | object | start |")
+    assert f"| {tmp_path.name} | 2 | [st] | pg1 | idle | 1 | 1 |" in table[2]
+    assert "0 of 1" in table[2]
+    csv = tmp_path.parent / f"{tmp_path.name}.csv"
+    assert main(["protocol", "compare", str(tmp_path), "--out", str(csv)]) == 0
+    assert (
+        csv.read_text().startswith("run,task,") and "3 rows from 1 run:" in capsys.readouterr().out
+    )
+    assert main(["protocol", "compare", str(tmp_path / "trials")]) == 2
+    assert "has no score_sheet.json" in capsys.readouterr().err
 
 
 def test_protocol_run_refuses_a_start_the_task_lacks(tmp_path, capsys):

@@ -92,6 +92,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     rep.add_argument("dir", metavar="DIR", help="a run folder of 'clothlab protocol run'")
     rep.set_defaults(run=run_report)
+    cmp_ = group.add_parser(
+        "compare",
+        help="one table of many runs beside the published real-robot baselines",
+        description="Reads the score sheet (score_sheet.json) of every run folder and prints one "
+        "row per run and segment: the successes of each phase, the mean time and end-effector "
+        "force min / avg / max over the successful trials, the share of force samples that "
+        "were measurements, Task 3's largest head force and the wall time per trial, beside "
+        "Paper C's Table C.2 row for the sub-task (first segment). Nothing is simulated.",
+        epilog="Example: clothlab protocol compare runs/dressing-*/ --out table.md",
+    )
+    cmp_.add_argument("dirs", nargs="+", metavar="DIR", help="run folders of 'protocol run'")
+    cmp_.add_argument(
+        "--format",
+        choices=("md", "csv", "json"),
+        help="table format (default: from --out's suffix, else md)",
+    )
+    cmp_.add_argument("--out", metavar="FILE", help="write the table here (default: print it)")
+    cmp_.set_defaults(run=run_compare)
 
 
 def run_list(args: argparse.Namespace) -> int:
@@ -200,6 +218,28 @@ def run_report(args: argparse.Namespace) -> int:
 
     sheet = write_report(Path(args.dir), rejudge=True)
     _print_summary(sheet, Path(args.dir))
+    return 0
+
+
+def run_compare(args: argparse.Namespace) -> int:
+    """Print or write the table of many runs."""
+    from pathlib import Path
+
+    from clothlab.errors import ConfigError
+    from clothlab.protocols.compare import compare_rows, to_csv, to_json, to_markdown
+
+    out = Path(args.out) if args.out else None
+    fmt = args.format or {".csv": "csv", ".json": "json"}.get(out.suffix if out else "", "md")
+    if out is not None and not out.parent.is_dir():
+        raise ConfigError(f"--out: the folder {out.parent} does not exist")
+    rows = compare_rows([Path(d) for d in args.dirs])
+    text = {"md": to_markdown, "csv": to_csv, "json": to_json}[fmt](rows)
+    if out is None:
+        print(text, end="")
+    else:
+        out.write_text(text)
+        n, k = len(rows), len(args.dirs)
+        print(f"{n} row{'s' * (n != 1)} from {k} run{'s' * (k != 1)}: {out}")
     return 0
 
 
