@@ -62,9 +62,9 @@ def test_each_run_and_segment_is_a_row_with_counts_and_the_published_row(runs):
 
     rows = compare_rows(runs)
     assert [(r.task_number, r.object_code, r.start, r.segment) for r in rows] == [
-        (2, "[bt]", "pg2", 1), (2, "[bt]", "pg2", 2), (3, "[bh]", "pg1", 1), (3, "[sh]", "pg2", 1),
-    ]  # fmt: skip
-    fold1, fold2, bh, sh = rows
+        (2, "[bt]", "pg2", 1), (2, "[bt]", "pg2", 2), (3, "[sh]", "pg2", 1), (3, "[bh]", "pg1", 1),
+    ]  # Table C.2's order: [sh] before [bh]  # fmt: skip
+    fold1, fold2, sh, bh = rows
     assert fold1.phases == {"GR1": (1, 1), "GR2": (1, 1), "MAN": (1, 1)}
     assert fold1.published_rates["MAN"] == pytest.approx(0.8)  # Paper C's first fold
     assert fold2.published_rates is None  # the paper reports the first fold only
@@ -88,13 +88,13 @@ def test_the_table_renders_as_markdown_csv_and_json(runs):
     rows = compare_rows(runs)
     md = to_markdown(rows).splitlines()
     assert len(md) == 2 + len(rows) + 2  # header, rule, rows, blank line, footnote
-    assert "| b | 3 | [bh] | pg1 |" in md[4] and "1 of 3" in md[4] and "— / — / 80 %" in md[4]
-    assert "1.00 / 3.00 / 9.00" in md[4] and "0.94 / 4.76 / 9.88" in md[4] and "30%" in md[4]
+    assert "| b | 3 | [bh] | pg1 |" in md[5] and "1 of 3" in md[5] and "— / — / 80 %" in md[5]
+    assert "1.00 / 3.00 / 9.00" in md[5] and "0.94 / 4.76 / 9.88" in md[5] and "30%" in md[5]
     table = list(csv.DictReader(io.StringIO(to_csv(rows))))
-    assert [t["run"] for t in table] == ["c", "c", "b", "a"]
-    assert table[2]["wall per trial [min]"] == "1.0–3.0"
+    assert [t["run"] for t in table] == ["c", "c", "a", "b"]
+    assert table[3]["wall per trial [min]"] == "1.0–3.0"
     data = json.loads(to_json(rows))
-    assert data[2]["phases"]["GR2"] == [2, 3] and data[3]["time_s"] is None
+    assert data[3]["phases"]["GR2"] == [2, 3] and data[2]["time_s"] is None
 
 
 def test_a_folder_without_a_sheet_is_refused_before_anything_is_read(runs, tmp_path):

@@ -8,7 +8,7 @@ that were measurements, Task 3's largest force on the head, and the wall time pe
 them stand Paper C's real-robot figures for the sub-task (Table C.2), on a run's first segment,
 the only one the paper reports.
 
-The rows are ordered by task, object code, start (in the benchmark's order) and folder. Nothing
+The rows are ordered as Table C.2 (task, object or head code, start), then by folder. Nothing
 is recomputed from recordings: a sheet is as its run or ``clothlab protocol report`` wrote it.
 """
 
@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from clothlab.errors import ConfigError
+from clothlab.protocols.published import PUBLISHED
 from clothlab.protocols.results import TrialResult
 
 SHEET_FILE = "score_sheet.json"
@@ -147,9 +148,12 @@ def compare_rows(folders: list[Path]) -> list[CompareRow]:
     sheets = [(Path(f), load_sheet(Path(f))) for f in folders]  # every one checked first
     rows = [r for f, sheet in sheets for r in sheet_rows(sheet, f.name)]
 
+    codes = list(dict.fromkeys(code for _, code, _ in PUBLISHED))  # Table C.2's order
+
     def key(r: CompareRow):
         start = START_ORDER.index(r.start) if r.start in START_ORDER else len(START_ORDER)
-        return (r.task_number, r.object_code, start, r.run, r.segment)
+        code = codes.index(r.object_code) if r.object_code in codes else len(codes)
+        return (r.task_number, code, r.object_code, start, r.run, r.segment)
 
     return sorted(rows, key=key)
 
