@@ -882,3 +882,42 @@ def test_the_force_guard_acts_on_measured_forces_only():
     assert not s._too_strong(trial)  # 50 N unconverged: the 3 N stays
     assert s._last_forces["left"][2] == pytest.approx(3.0)
     assert s._too_strong(trial)  # 20 N measured: over the 15 N limit
+
+
+@pytest.mark.parametrize(("slips_after", "attempts"), [(1, 1), (2, 2), (None, 3)])
+def test_man_ends_when_both_grasps_have_slipped(slips_after, attempts):
+    """A restart needs the shirt in the hands: once both grippers hold nothing (both grasps
+    slipped), MAN ends instead of running the remaining attempts with empty hands (a [sh] cr
+    trial ran 58 s of simulated time so, 2026-12-24)."""
+    import contextlib
+    from types import SimpleNamespace
+
+    from clothlab.protocols.baselines.dressing import StrategyDressing
+
+    events, tried, released = [], [], []
+    holding = {"left": True, "right": True}
+    head = SimpleNamespace(planes=lambda z: {"crown": 1.0})
+    episode = SimpleNamespace(
+        event=lambda kind, **d: events.append(kind),
+        spawn_rng=lambda: np.random.default_rng(0),
+        world=SimpleNamespace(cfg=SimpleNamespace(table=SimpleNamespace(height_m=0.6))),
+    )
+    trial = SimpleNamespace(
+        start="pg2", episode=episode,
+        knowledge=SimpleNamespace(head=lambda: head, garment=lambda: None),
+        phase=lambda name, segment: contextlib.nullcontext(),
+        observe=lambda: SimpleNamespace(holding=dict(holding)),
+    )  # fmt: skip
+
+    def attempt(trial, head, table_z, hover, rng):
+        tried.append(1)
+        if slips_after is not None and len(tried) >= slips_after:
+            holding.update(left=False, right=False)  # both grasps slipped in this attempt
+        return False  # every attempt restarts
+
+    s = StrategyDressing()
+    s._hover_height = lambda head, shirt, table_z: 1.5
+    s._attempt, s._release = attempt, lambda trial: released.append(1)
+    s.run(trial)
+    assert len(tried) == attempts and released == [1]
+    assert ("grasps_lost" in events) == (slips_after is not None)

@@ -25,7 +25,8 @@ effectors as a team — a centroid and a formation — and this counterpart foll
    (docs/dressing.md).
 4. **Restart.** An end-effector force above ``force_limit_n``, or a dressing step that runs out
    of time, sends the team back to the pre-position to start again from 2 (up to
-   ``attempts`` times).
+   ``attempts`` times), unless both grasps have slipped: then MAN ends (event
+   ``grasps_lost``), as nothing is left to dress with.
 
 Grasps: the shirt is held at its collar's two neck points, where the collar meets the shoulder
 seams (the paper's grasps were on the collar, the first near a shoulder seam). The formation runs
@@ -348,6 +349,10 @@ class StrategyDressing(Strategy):
             hover = self._hover_height(head, shirt, table_z)
             self._sideways_clear_z = head.planes(table_z)["crown"] + self.sideways_clear_m
             for attempt in range(self.attempts):
+                if attempt and not any(trial.observe().holding.values()):
+                    # both grasps slipped: nothing is left to dress with (the grippers tell)
+                    trial.episode.event("grasps_lost", attempt=attempt + 1)
+                    break
                 trial.episode.event("dressing_attempt", attempt=attempt + 1)
                 if self._attempt(trial, head, table_z, hover, rng):
                     break
