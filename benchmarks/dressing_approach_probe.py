@@ -22,22 +22,6 @@ class _Done(Exception):
     """Raised by the probe to end the trial at MAN's first move."""
 
 
-def _lines(self, start, targets, yaw: float, up_first: bool) -> dict:
-    """Each hand's two straight lines to its formation pose (as ``_approach`` makes them)."""
-    from clothlab.protocols.baselines.dressing import team_pose
-
-    axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-    inward = {"left": axis, "right": -axis}
-    s = np.linspace(0.0, 1.0, self.approach_points + 1)[1:]
-    paths = {}
-    for m, goal in targets.items():
-        a, b = np.asarray(start[m], dtype=float), np.asarray(goal.position_m, dtype=float)
-        corner = np.array([a[0], a[1], b[2]]) if up_first else np.array([b[0], b[1], a[2]])
-        points = [a + k * (corner - a) for k in s] + [corner + k * (b - corner) for k in s]
-        paths[m] = [team_pose(p, inward[m], self.tilt_rad) for p in points]
-    return paths
-
-
 def _probe(self, trial, centre, opening, yaw) -> None:
     import mujoco
 
@@ -56,7 +40,7 @@ def _probe(self, trial, centre, opening, yaw) -> None:
     print(f"closest hand pairs {np.round(gaps[:3], 4).tolist()} m "
           f"(limit {limit.minimum_distance_from_collisions:.3f} m)")  # fmt: skip
     for up_first in (True, False):
-        paths, qq = _lines(self, start, targets, yaw, up_first), q.copy()
+        paths, qq = self.approach_paths(start, targets, yaw, up_first), q.copy()
         name = "up then across" if up_first else "across then up"
         for k in range(len(paths["left"])):
             r = ik.solve({m: p[k] for m, p in paths.items()}, q0=qq, frozen=frozen)

@@ -389,22 +389,31 @@ class StrategyDressing(Strategy):
         waypoint is out of reach the joint-space move stands in (event ``approach_joint_space``).
         """
         targets = self._formation(centre, opening, yaw)
-        start = trial.observe().tool_positions_m
-        axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-        inward = {"left": axis, "right": -axis}
-        s = np.linspace(0.0, 1.0, self.approach_points + 1)[1:]
-        paths = {}
-        for m, goal in targets.items():
-            a, b = np.asarray(start[m], dtype=float), np.asarray(goal.position_m, dtype=float)
-            top = np.array([a[0], a[1], b[2]])
-            points = [a + k * (top - a) for k in s] + [top + k * (b - top) for k in s]
-            paths[m] = [team_pose(p, inward[m], self.tilt_rad) for p in points]
+        paths = self.approach_paths(trial.observe().tool_positions_m, targets, yaw)
         try:
             trial.episode.move_path(paths)
             self._commanded = (np.array(centre, dtype=float), float(opening), float(yaw))
         except UnreachableError as error:
             trial.episode.event("approach_joint_space", error=str(error)[:300])
             self._go(trial, centre, opening, yaw)
+
+    def approach_paths(self, start, targets, yaw: float, up_first: bool = True) -> dict:
+        """Each hand's two straight lines from ``start`` to its formation pose in ``targets``.
+
+        ``up_first``: up to the goal's height over the start, then across (what MAN's first
+        move does); else across at the start's height to over the goal, then up (for probes:
+        ``benchmarks/dressing_approach_probe.py``).
+        """
+        axis = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        inward = {"left": axis, "right": -axis}
+        s = np.linspace(0.0, 1.0, self.approach_points + 1)[1:]
+        paths = {}
+        for m, goal in targets.items():
+            a, b = np.asarray(start[m], dtype=float), np.asarray(goal.position_m, dtype=float)
+            corner = np.array([a[0], a[1], b[2]]) if up_first else np.array([b[0], b[1], a[2]])
+            points = [a + k * (corner - a) for k in s] + [corner + k * (b - corner) for k in s]
+            paths[m] = [team_pose(p, inward[m], self.tilt_rad) for p in points]
+        return paths
 
     def _retreat(self, trial: TrialRun, hover: float) -> None:
         """Back out of an attempt: straight up to ``hover`` before anything moves sideways.
