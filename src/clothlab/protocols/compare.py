@@ -24,10 +24,10 @@ from typing import Any
 from clothlab.errors import ConfigError
 from clothlab.protocols.published import PUBLISHED
 from clothlab.protocols.results import TrialResult
+from clothlab.protocols.tasks import PHASES
 
 SHEET_FILE = "score_sheet.json"
 START_ORDER = ("pg2", "pg1", "cr", "ft", "fd")
-PHASE_ORDER = ("GR1", "GR2", "MAN")
 FOOTNOTE = (
     "Time and EE F: means over the successful trials (the score sheet's summary). Valid force "
     "samples (measurements) and head F max: over every trial. Paper C: Table C.2, first segment."
@@ -89,10 +89,6 @@ def load_sheet(folder: Path) -> dict[str, Any]:
     return sheet
 
 
-def _published(sheet: dict, segment: int) -> dict | None:
-    return sheet.get("published") if segment == 0 else None
-
-
 def sheet_rows(sheet: dict[str, Any], run: str) -> list[CompareRow]:
     """The rows of one score sheet, one per segment."""
     trials = [TrialResult.from_dict(t) for t in sheet["trials"]]
@@ -100,14 +96,14 @@ def sheet_rows(sheet: dict[str, Any], run: str) -> list[CompareRow]:
     for i, seg in enumerate(sheet["summary"]["segments"]):
         segs = [t.segments[i] for t in trials if len(t.segments) > i]
         phases = {}
-        for p in PHASE_ORDER:
+        for p in PHASES:
             marks = [s.phases.get(p) for s in segs if s.phases.get(p) is not None]
             if marks:
                 phases[p] = (sum(marks), len(marks))
         stats = [s.force_stats() for s in segs if s.force_stats() is not None]
         heads = [s.measurements.get("head_force_max_N") for s in segs]
         heads = [h for h in heads if h is not None]
-        pub = _published(sheet, i)
+        pub = sheet.get("published") if i == 0 else None  # the paper reports the first
         pub_force = (pub or {}).get("force_N")
         walls = [t.wall_time_s for t in trials if t.wall_time_s > 0.0]
         rows.append(
@@ -158,6 +154,14 @@ def compare_rows(folders: list[Path]) -> list[CompareRow]:
     return sorted(rows, key=key)
 
 
+#: The table's columns, in order (Markdown and CSV).
+COLUMNS = (
+    "run", "task", "object", "start", "strategy", "segment", "trials", *PHASES,
+    "Paper C GR1 / GR2 / MAN", "time [s]", "Paper C time [s]", "EE F min / avg / max [N]",
+    "Paper C EE F [N]", "valid force samples", "head F max [N]", "wall per trial [min]",
+)  # fmt: skip
+
+
 def _num(value: float | None, digits: int = 2) -> str:
     return "—" if value is None else f"{value:.{digits}f}"
 
@@ -166,57 +170,42 @@ def _rate(rate: float | None) -> str:
     return "—" if rate is None else f"{rate * 100:.0f} %"
 
 
+def _joined(values, fmt=_num) -> str:
+    """``a / b / c``; ``—`` where there is none of them."""
+    if values is None or all(v is None for v in values):
+        return "—"
+    return " / ".join(fmt(v) for v in values)
+
+
 def _cells(r: CompareRow) -> dict[str, str]:
-    """The table's cells of one row, as text."""
-    phases = {p: f"{k} of {n}" for p, (k, n) in r.phases.items()}
+    """The table's cells of one row, as text, keyed by :data:`COLUMNS`."""
     pub = r.published_rates
-    return {
-        "run": r.run,
-        "task": str(r.task_number),
-        "object": r.object_code,
-        "start": r.start,
-        "strategy": r.strategy,
-        "segment": str(r.segment),
-        "trials": str(r.trials),
-        **{p: phases.get(p, "—") for p in PHASE_ORDER},
-        "Paper C GR1 / GR2 / MAN": "—"
-        if pub is None
-        else " / ".join(_rate(pub.get(p)) for p in PHASE_ORDER),
-        "time [s]": _num(r.time_s, 1),
-        "Paper C time [s]": _num(r.published_time_s, 1),
-        "EE F min / avg / max [N]": "—"
-        if r.force_N[0] is None
-        else " / ".join(_num(v) for v in r.force_N),
-        "Paper C EE F [N]": "—"
-        if r.published_force_N is None
-        else " / ".join(_num(v) for v in r.published_force_N),
-        "valid force samples": "—" if r.valid_fraction is None else f"{r.valid_fraction:.0%}",
-        "head F max [N]": _num(r.head_force_max_N, 1),
-        "wall per trial [min]": "—"
-        if r.wall_time_s is None
-        else f"{r.wall_time_s[0] / 60:.1f}–{r.wall_time_s[1] / 60:.1f}",
-    }
+    wall = r.wall_time_s
+    values = (
+        r.run, str(r.task_number), r.object_code, r.start, r.strategy, str(r.segment),
+        str(r.trials), *(f"{r.phases[p][0]} of {r.phases[p][1]}" if p in r.phases else "—"
+                         for p in PHASES),
+        _joined(None if pub is None else [pub.get(p) for p in PHASES], _rate),
+        _num(r.time_s, 1), _num(r.published_time_s, 1), _joined(r.force_N),
+        _joined(r.published_force_N),
+        "—" if r.valid_fraction is None else f"{r.valid_fraction:.0%}",
+        _num(r.head_force_max_N, 1),
+        "—" if wall is None else f"{wall[0] / 60:.1f}–{wall[1] / 60:.1f}",
+    )  # fmt: skip
+    return dict(zip(COLUMNS, values, strict=True))
 
 
 def to_markdown(rows: list[CompareRow]) -> str:
     """A Markdown table (the force and time columns over successful trials only)."""
-    head = _cells_header()
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
     lines += ["| " + " | ".join(_cells(r).values()) + " |" for r in rows]
     return "\n".join(lines) + "\n\n" + FOOTNOTE + "\n"
-
-
-def _cells_header() -> tuple[str, ...]:
-    """The table's column names."""
-    dummy = CompareRow("", 0, "", "", "", 1, 0, {}, None, None, None, (None,) * 3, None, None,
-                       None, None)  # fmt: skip
-    return tuple(_cells(dummy))
 
 
 def to_csv(rows: list[CompareRow]) -> str:
     """The same table as CSV (one header row)."""
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=_cells_header(), lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
     writer.writeheader()
     for r in rows:
         writer.writerow(_cells(r))

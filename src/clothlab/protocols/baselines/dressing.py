@@ -504,8 +504,7 @@ class StrategyDressing(Strategy):
         else:
             self._go(trial, centre, opening, yaw)
         trial.episode.wait(self.step_s)
-        base = self._forces(trial)  # None before the first measurement: compared once it comes
-        base = None if base is None else {m: f.copy() for m, f in base.items()}
+        base = self._forces(trial)  # None before the first measurement: then the first one
         ring = crown + 0.5 * shirt.front_drop_m  # the hands' height with the ring at the crown
         touched = False
         while centre[2] > ring + 1e-6:  # 2. down: the head meets the hem, rises in the shirt
@@ -513,12 +512,10 @@ class StrategyDressing(Strategy):
             self._go(trial, centre, opening, yaw)
             trial.episode.wait(self.step_s)  # read the forces at rest, not while moving
             obs = trial.observe()
-            f = self._forces(trial, obs)
-            if base is None and f is not None:  # the first measurement of this attempt
-                base = {m: v.copy() for m, v in f.items()}
+            f = self._forces(trial, obs)  # a reading is replaced, never changed in place
+            base = f if base is None else base
             if (
                 not touched
-                and base is not None
                 and f is not None
                 and any(abs(f[m][2] - base[m][2]) > self.contact_force_n for m in f)
             ):
