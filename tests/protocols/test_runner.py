@@ -259,3 +259,26 @@ def test_snapshots_every_s_are_stored_and_change_no_result(interrupted_then_resu
     with pytest.raises(ConfigError, match="snapshot_every_s"):
         RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
                snapshot_every_s=-1.0)  # fmt: skip
+
+
+def test_only_runs_the_named_trials_and_another_call_fills_the_rest(interrupted_then_resumed,
+                                                                   tmp_path):  # fmt: skip
+    _, _, full = interrupted_then_resumed
+    out = tmp_path / "shared"
+    sheet = run_subtask(_cfg(3), out, only=[3])  # e.g. on another machine
+    assert [t["trial"] for t in sheet["trials"]] == [3]
+    assert not (trial_dir(out, 1) / RESULT_FILE).exists()
+    assert _stable(sheet["trials"][0]) == _stable(full["trials"][2])  # trial 3's own seed
+    args = ["protocol", "run", "towel", "--start", "pg2", "--object", "towel-small", "--strategy",
+            "idle", "--trials", "3", "--only", "1,3", "--quiet", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0  # trial 3 is kept, trial 1 runs
+    sheet = json.loads((out / "score_sheet.json").read_text())
+    assert [t["trial"] for t in sheet["trials"]] == [1, 3]
+    assert _stable(sheet["trials"][0]) == _stable(full["trials"][0])
+
+
+@pytest.mark.parametrize("only", [[0], [4], []])
+def test_only_refuses_trials_outside_the_run(only, tmp_path):
+    with pytest.raises(ConfigError, match="not among the run's trials 1…3"):
+        run_subtask(_cfg(3), tmp_path, only=only)
+    assert not (tmp_path / "run.json").exists()  # refused before anything is written

@@ -63,6 +63,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     run.add_argument("--strategy", help="strategy (default: the task's baseline)")
     run.add_argument("--trials", type=int, default=5, help="number of trials (default 5)")
+    run.add_argument(
+        "--only", type=_trial_list, metavar="K[,K…]",
+        help="run only these trials of the --trials (e.g. 2,5), to share one run between "
+        "machines: the others are left for another call; the sheet covers every finished trial",
+    )  # fmt: skip
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
     run.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
     run.add_argument("--out", required=True, metavar="DIR", help="run folder")
@@ -180,12 +185,23 @@ def run_run(args: argparse.Namespace) -> int:
             **where,
             batch=args.batch,
             device=args.device,
+            only=args.only,
         )
     finally:
         if bar is not None:
             bar.close()
     _print_summary(sheet, Path(args.out))
     return 0
+
+
+def _trial_list(text: str) -> list[int]:
+    """``--only``'s value: trial numbers separated by commas."""
+    try:
+        return [int(k) for k in text.split(",") if k.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: give trial numbers separated by commas, e.g. 2,5"
+        ) from None
 
 
 def _object(args: argparse.Namespace, spec) -> tuple[str, tuple[float, ...] | None]:

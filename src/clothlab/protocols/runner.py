@@ -24,7 +24,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -426,8 +426,8 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
 
 def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
                 progress: Callable[[int, int], None] | None = None, executor: str = "local",
-                address: str | None = None, batch: int = 1,
-                device: str | None = None) -> dict[str, Any]:  # fmt: skip
+                address: str | None = None, batch: int = 1, device: str | None = None,
+                only: Sequence[int] | None = None) -> dict[str, Any]:  # fmt: skip
     """Run (or resume) every trial of a sub-task, then write its score sheets.
 
     Args:
@@ -442,6 +442,9 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
         batch: Trials run at once as worlds of one model, in lockstep
             (:mod:`clothlab.protocols.batched`); with the local executor and one worker.
         device: Warp device of batched worlds (default: the scene's, ``cpu``).
+        only: Run only these trials (1-based) of the ``cfg.trials``, so one run can be shared
+            between machines; the others are left for another call to fill. The sheet covers
+            every finished trial in the folder.
 
     Returns:
         The canonical score sheet.
@@ -457,12 +460,27 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
                           "executor with one worker")  # fmt: skip
     if device is not None and batch == 1:
         raise ConfigError("a device is for batched trials (batch > 1)")
+    wanted = _wanted_trials(cfg.trials, only)
     with folder_lock(out, "run folder"):
-        return _run_subtask(cfg, out, overwrite, progress, pool, executor, batch, device)
+        return _run_subtask(cfg, out, overwrite, progress, pool, executor, batch, device, wanted)
+
+
+def _wanted_trials(trials: int, only: Sequence[int] | None) -> list[int]:
+    """The trials a call is to run: all of them, or ``only`` once checked against ``trials``."""
+    if only is None:
+        return list(range(1, trials + 1))
+    wanted = sorted(set(only))
+    bad = [k for k in wanted if not 1 <= k <= trials]
+    if not wanted or bad:
+        raise ConfigError(
+            f"only: trials {bad or 'none'} are not among the run's trials 1…{trials}; name "
+            "trials of the run (e.g. --only 2,5) or raise --trials"
+        )
+    return wanted
 
 
 def _run_subtask(cfg: RunCfg, out: Path, overwrite: bool, progress, pool, executor: str,
-                 batch: int, device: str | None) -> dict[str, Any]:  # fmt: skip
+                 batch: int, device: str | None, wanted: list[int]) -> dict[str, Any]:  # fmt: skip
     """:func:`run_subtask` once its settings are checked and the run folder is locked."""
     import shutil
     from functools import partial
@@ -470,8 +488,9 @@ def _run_subtask(cfg: RunCfg, out: Path, overwrite: bool, progress, pool, execut
     if overwrite and (out / "trials").exists():
         shutil.rmtree(out / "trials")
     _check_run_file(out, cfg, overwrite)
-    todo = [k for k in range(1, cfg.trials + 1) if not (trial_dir(out, k) / RESULT_FILE).exists()]
-    done = cfg.trials - len(todo)
+    kept = {k for k in range(1, cfg.trials + 1) if (trial_dir(out, k) / RESULT_FILE).exists()}
+    todo = [k for k in wanted if k not in kept]
+    done = len(kept)
     if progress:
         progress(done, cfg.trials)
     if batch > 1 and todo:
