@@ -4,8 +4,10 @@
 # session (they outlive this call while the machine stays held) and later calls of
 # collect_dressing_cpu.sh copy the finished trials back. Installs the robot stack carried in five
 # earlier calls (prepare_trials.sh) plus .gpu/t6, as run_trials.sh does.
-#   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd:2 ..."  STRATEGY:HEAD:START[:WORKERS] each
-#   (WORKERS: trial processes of that run, default $WORKERS or 5)
+#   RUNS="dressing-camera:sh:ft dressing-camera:bh:fd:2 dressing-camera:bh:pg2:4:2,3,4,5 ..."
+#   STRATEGY:HEAD:START[:WORKERS[:ONLY]] each (WORKERS: trial processes of that run, default
+#   $WORKERS or 5; ONLY: `protocol run --only`, the trials this machine runs, e.g. while the
+#   development machine runs the others)
 #   WAIT=S  seconds to wait (collecting) before this call returns
 #   ARGS="…"  more `protocol run` options for every run (e.g. --snapshot-every 0.5)
 #   A run folder under .gpu/t6/seed/NAME (NAME = STRATEGY-HEAD-START: its run.json and finished
@@ -30,11 +32,11 @@ rm -rf /tmp/cl && mkdir -p /tmp/cl /tmp/runs && cp -r $REPO/src /tmp/cl/ && cd /
 log "installed; $(OMP_NUM_THREADS= nproc) cores"
 PYTHONPATH=/tmp/cl/src python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
 for spec in ${RUNS}; do
-  IFS=: read -r strategy head start workers <<< "$spec"
+  IFS=: read -r strategy head start workers only <<< "$spec"
   name=$strategy-$head-$start
   [ -d $REPO/.gpu/t6/seed/$name ] && cp -r $REPO/.gpu/t6/seed/$name /tmp/runs/ && log "seeded $name"
   PYTHONPATH=/tmp/cl/src setsid nohup python3 -m clothlab.cli.main protocol run dressing \
-    --strategy $strategy --head $head --start $start --trials 5 --workers ${workers:-${WORKERS:-5}} --quiet ${ARGS:-} \
+    --strategy $strategy --head $head --start $start --trials 5 --workers ${workers:-${WORKERS:-5}} ${only:+--only $only} --quiet ${ARGS:-} \
     --out /tmp/runs/$name > /tmp/runs/$name.log 2>&1 < /dev/null &
   log "started $name"
 done

@@ -200,3 +200,25 @@ def test_help_lists_defaults(cmd, capsys):
     assert "usage: clothlab lsr" in out
     if cmd in ("dataset stacking", "dataset folding", "train", "eval", "fold"):
         assert "default" in out
+
+
+def test_train_paper_e_siamese_models(data, tmp_path, capsys):
+    data = str(data)
+    argv = ["lsr", "train", data, "--model", "siamese", "--preset", "shallow", "--objective",
+            "ntxent", "--temperature", "0.2", "--epochs", "1", "--quiet",
+            "--out", str(tmp_path / "ce")]  # fmt: skip
+    assert main(argv) == 0
+    assert "siamese (clothlab recipe, shallow preset" in capsys.readouterr().out
+    cfg = json.loads((tmp_path / "ce" / "model.json").read_text())["cfg"]
+    assert (cfg["objective"], cfg["temperature"], cfg["model"]["arch"]) == ("ntxent", 0.2,
+                                                                            "shallow")  # fmt: skip
+    argv = ["lsr", "train", data, "--model", "siamese", "--preset", "shallow", "--dm-fixed",
+            "0.5", "--epochs", "1", "--quiet", "--out", str(tmp_path / "pc")]  # fmt: skip
+    assert main(argv) == 0
+    hist = json.loads((tmp_path / "pc" / "model.json").read_text())["history"]
+    assert [h["dm"] for h in hist] == [0.5]  # held, not grown from 0
+    for bad, needle in ((["--objective", "ntxent"], "encoder alone"),  # a VAE
+                        (["--model", "vae", "--preset", "shallow"], "no decoder"),
+                        (["--dm-fixed", "0"], "fixed d_m must be > 0")):  # fmt: skip
+        assert main(["lsr", "train", data, *bad, "--quiet", "--out", str(tmp_path / "x")]) == 2
+        assert needle in capsys.readouterr().err

@@ -231,9 +231,31 @@ def _register_train(group: argparse._SubParsersAction) -> None:
     )
     t.add_argument(
         "--preset",
-        choices=("cpu", "paper", "authors"),
-        help="network: cpu (≈1.4 M parameters), paper (≈54 M) or authors (their tiny ResNet, "
-        "≈1.9 M at 256 px); default: the recipe's (cpu, or authors for --recipe authors)",
+        choices=("cpu", "paper", "authors", "shallow"),
+        help="network: cpu (≈1.4 M parameters), paper (≈54 M), authors (their tiny ResNet, "
+        "≈1.9 M at 256 px) or shallow (Paper E's Siamese encoder, ≈0.26 M; --model siamese); "
+        "default: the recipe's (cpu, or authors for --recipe authors)",
+    )
+    t.add_argument(
+        "--objective",
+        default="pairwise",
+        choices=("pairwise", "ntxent"),
+        help="pairwise (default): Paper B's action term with d_m; ntxent: Paper E's CE-Siamese "
+        "loss (cosine similarity, the no-action pairs only; --model siamese)",
+    )
+    t.add_argument(
+        "--temperature",
+        type=float,
+        default=0.5,
+        metavar="T",
+        help="temperature of the ntxent objective (default 0.5)",
+    )
+    t.add_argument(
+        "--dm-fixed",
+        type=float,
+        metavar="D",
+        help="hold d_m at D all along instead of Paper B's schedule from 0 (Paper E's "
+        "PC-Siamese: 0.5)",
     )
     t.add_argument(
         "--width",
@@ -502,6 +524,9 @@ def _run_train(args: argparse.Namespace) -> int:
             beta_max=args.beta,
             gamma=args.gamma,
             precision=args.precision,
+            objective=args.objective,
+            temperature=args.temperature,
+            dm_fixed=args.dm_fixed,
             resume=not args.restart,
             progress=not args.quiet,
         ).text

@@ -11,6 +11,7 @@ from clothlab.analysis.lsr.losses import (
     kl_loss,
     lr_at,
     mapping_loss,
+    ntxent_loss,
     recon_loss,
     update_dm,
 )
@@ -184,3 +185,68 @@ def test_every_recipe_makes_a_valid_config_with_a_known_preset(name):
         assert lr_at(20, cfg) == 1e-4 and lr_at(300, cfg) == 1e-5
     else:
         assert cfg == LSRTrainCfg()
+
+
+def test_ntxent_on_hand_computed_codes():
+    g = torch.Generator().manual_seed(1)
+    z1, z2 = torch.randn(3, 4, generator=g), torch.randn(3, 4, generator=g)
+    z = np.concatenate([z1.numpy(), z2.numpy()])
+    z /= np.linalg.norm(z, axis=1, keepdims=True)
+    s = z @ z.T / 0.5
+    want = 0.0
+    for i in range(6):
+        j = (i + 3) % 6  # the partner
+        others = [k for k in range(6) if k != i]
+        want -= s[i, j] - np.log(np.exp(s[i, others]).sum())
+    assert ntxent_loss(z1, z2, 0.5).item() == pytest.approx(want / 6, rel=1e-5)
+    assert ntxent_loss(z1[:0], z2[:0], 0.5).item() == 0.0  # no similar pair in the batch
+    # codes that point where their partner points and away from the others cost little
+    e = torch.eye(4)[:3]
+    assert ntxent_loss(e, e, 0.1).item() < 0.01 < ntxent_loss(e, e[[1, 2, 0]], 0.1).item()
+
+
+def test_ntxent_alone_gathers_each_state_and_keeps_the_states_apart():
+    # 6 states × 4 observations with free codes; only similar pairs (same state) are seen
+    g = torch.Generator().manual_seed(0)
+    z = torch.nn.Parameter(0.01 * torch.randn(24, 4, generator=g))
+    state = torch.arange(24) // 4
+    pairs = torch.combinations(torch.arange(24))
+    similar = pairs[state[pairs[:, 0]] == state[pairs[:, 1]]]
+    opt = torch.optim.Adam([z], lr=0.02)
+    for _ in range(300):
+        loss = ntxent_loss(z[similar[:, 0]], z[similar[:, 1]], 0.5)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    u = torch.nn.functional.normalize(z.detach(), dim=1)
+    d = torch.cdist(u, u, p=1)
+    same = state[:, None] == state[None, :]
+    assert d[same].max() < d[~same].min()  # every state apart from every other one
+
+
+def test_the_ntxent_objective_is_for_siamese_models_and_a_positive_temperature():
+    from clothlab.analysis.lsr.models import VAECfg
+
+    with pytest.raises(ConfigError, match="encoder alone"):
+        LSRTrainCfg(objective="ntxent")  # the default model is a VAE
+    with pytest.raises(ConfigError, match="temperature"):
+        LSRTrainCfg(model=VAECfg(kind="siamese"), objective="ntxent", temperature=0.0)
+    with pytest.raises(ConfigError, match="objective must be one of"):
+        LSRTrainCfg(objective="triplet")
+
+
+def test_mapping_loss_with_ntxent_uses_only_the_similar_pairs():
+    from clothlab.analysis.lsr.models import VAECfg
+
+    cfg = LSRTrainCfg(model=VAECfg(kind="siamese"), objective="ntxent")
+    g = torch.Generator().manual_seed(2)
+    mu1, mu2 = torch.randn(5, 3, generator=g), torch.randn(5, 3, generator=g)
+    a = torch.tensor([0, 1, 0, 1, 0])
+    x = torch.zeros(5, 3, 2, 2)
+    out = mapping_loss((None, mu1, None, mu1), (None, mu2, None, mu2), x, x, a, beta=1.0,
+                       dm=7.0, cfg=cfg)  # fmt: skip
+    keep = a == 0
+    assert out["loss"].item() == pytest.approx(ntxent_loss(mu1[keep], mu2[keep], 0.5).item())
+    assert out["recon"].item() == 0.0 and out["kl"].item() == 0.0
+    assert out["dist"].shape == (5,)  # reported for every pair, between unit-length codes
+    assert out["dist"].max().item() <= 2 * np.sqrt(3) + 1e-6

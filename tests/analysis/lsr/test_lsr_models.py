@@ -96,5 +96,27 @@ def test_every_preset_builds_encodes_and_decodes(name):
     model = build_mapping_model(VAECfg.preset(name, image_size=128)).eval()
     with torch.no_grad():
         mu, _ = model.encode(torch.rand(1, 3, 128, 128))
-        assert tuple(model.decode(mu).shape) == (1, 3, 128, 128)
+        if model.cfg.kind == "siamese":  # the shallow preset: an encoder alone
+            with pytest.raises(ConfigError, match="no decoder"):
+                model.decode(mu)
+        else:
+            assert tuple(model.decode(mu).shape) == (1, 3, 128, 128)
     assert tuple(mu.shape) == (1, 12)
+
+
+@pytest.mark.parametrize("side", [32, 64, 256])
+def test_paper_e_shallow_encoder_gives_non_negative_codes_at_any_side(side):
+    model = build_mapping_model(VAECfg.preset("shallow", image_size=side)).eval()
+    assert model.decoder is None
+    with torch.no_grad():
+        mu, logvar = model.encode(torch.rand(2, 3, side, side))
+    assert tuple(mu.shape) == (2, 12) and logvar is None and (mu >= 0).all()  # FC with ReLU
+    if side == 256:
+        assert 0.2e6 < parameter_count(model) < 0.3e6
+
+
+def test_the_shallow_encoder_is_refused_for_a_vae_and_tiny_images():
+    with pytest.raises(ConfigError, match="no decoder"):
+        VAECfg(kind="vae", arch="shallow")
+    with pytest.raises(ConfigError, match=">= 32 px"):
+        VAECfg(kind="siamese", arch="shallow", image_size=16)

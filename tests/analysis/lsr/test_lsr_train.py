@@ -156,3 +156,15 @@ def test_the_authors_recipe_trains_records_its_rates_and_resumes(tmp_path):
     assert again.info["epochs_done"] == 3
     with pytest.raises(ConfigError, match="another config"):
         train_mapping(data, replace(cfg, action_latent="mean"), tmp_path / "run", progress=False)
+
+
+def test_a_ce_siamese_run_trains_on_similar_pairs_and_encodes_unit_codes(data_dir, tmp_path):
+    model = VAECfg.preset("shallow", image_size=32)
+    cfg = LSRTrainCfg(model=model, objective="ntxent", epochs=2, batch_size=4, checkpoint_every=1)
+    run = train_mapping(data_dir, cfg, tmp_path / "run", progress=False)
+    hist = run.info["history"]
+    assert all(np.isfinite(h["loss"]) and h["loss"] > 0 for h in hist)
+    assert all(h["min_action"] is None and h["max_no_action"] >= 0 for h in hist)  # no action pair
+    assert all(h["dm"] == 0.0 for h in hist)  # d_m plays no part
+    mu, logvar = encode(load_run(tmp_path / "run"), load_pair_dataset(data_dir).images[:6])
+    assert logvar is None and np.allclose(np.linalg.norm(mu, axis=1), 1.0, atol=1e-5)

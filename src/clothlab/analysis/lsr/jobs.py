@@ -194,6 +194,9 @@ def train_job(
     beta_max: float | None = None,
     gamma: float | None = None,
     precision: str = "fp32",
+    objective: str = "pairwise",
+    temperature: float = 0.5,
+    dm_fixed: float | None = None,
     resume: bool = True,
     progress: bool = True,
 ) -> LsrSummary:
@@ -205,7 +208,10 @@ def train_job(
     ``recipe`` names a set of training choices (:data:`~clothlab.analysis.lsr.losses.
     TRAIN_RECIPES`); ``preset`` and ``action_latent`` default to the recipe's. ``beta_max`` and
     ``gamma`` default to Paper B's scaled to the image size
-    (:func:`~clothlab.analysis.lsr.losses.pixel_scaled_weights`).
+    (:func:`~clothlab.analysis.lsr.losses.pixel_scaled_weights`). ``objective`` and
+    ``temperature``: :class:`~clothlab.analysis.lsr.losses.LSRTrainCfg`'s (``ntxent``: Paper E's
+    CE-Siamese). ``dm_fixed`` holds d_m at that value all along (Paper E's PC-Siamese: 0.5)
+    instead of Paper B's schedule from 0.
     """
     from clothlab.analysis.lsr.data import load_pair_dataset
     from clothlab.analysis.lsr.losses import (
@@ -228,8 +234,10 @@ def train_job(
         "latent_dim": latent,
         "image_size": int(manifest["image_shape"][0]),
     }
+    if dm_fixed is not None and not dm_fixed > 0:
+        raise ConfigError(f"a fixed d_m must be > 0, got {dm_fixed}")
     if width is not None:
-        if VAECfg.preset(preset).arch == "tiny":
+        if VAECfg.preset(preset).arch != "resnet":
             raise ConfigError(
                 f"--width sizes clothlab's ResNet; the {preset} preset is the authors' fixed "
                 "network (leave --width out, or pick --preset cpu or paper)"
@@ -251,6 +259,9 @@ def train_job(
         beta_max=beta_max,
         gamma=gamma,
         precision=precision,
+        objective=objective,
+        temperature=temperature,
+        **({} if dm_fixed is None else {"dm_start": dm_fixed, "dm_step": 0.0}),
         **{
             **TRAIN_RECIPES[recipe],
             **({} if action_latent is None else {"action_latent": action_latent}),

@@ -13,6 +13,14 @@ takes a fresh reparameterised posterior sample per image instead, as the authors
 Gaussian likelihood without its constant). Every term is averaged over the batch. For an AE the
 KL term is absent; for the Siamese (encoder-only) model only the action term remains.
 
+``objective="ntxent"`` (Siamese models only) replaces the action term by Paper E's
+normalised temperature-scaled cross entropy (eq. E.2, the CE-Siamese): per batch of ``N``
+no-action pairs, each code's partner is its positive and the other ``2(N − 1)`` codes are
+negatives, under cosine similarity divided by ``temperature``; only no-action pairs train it
+(as in Paper E), and the codes it leaves are compared after scaling to unit length
+(:func:`clothlab.analysis.lsr.train.encode`). ``γ``, ``d_m`` and the action pairs play no part
+in that loss.
+
 Schedules: ``β`` rises linearly from 0 to ``beta_max`` over the first ``beta_ramp_fraction`` of
 the epochs (Paper B: 0 → 2 over 400 of 500 epochs) and then stays; ``d_m`` starts at
 ``dm_start`` (0) and, at the end of every ``dm_every``-th epoch (5th, 10th, …), grows by
@@ -39,6 +47,7 @@ from clothlab.analysis.lsr.models import VAECfg, reparameterise
 from clothlab.errors import ConfigError
 
 __all__ = [
+    "OBJECTIVES",
     "PAPER_IMAGE_SIZE",
     "TRAIN_RECIPES",
     "LSRTrainCfg",
@@ -47,6 +56,7 @@ __all__ = [
     "kl_loss",
     "lr_at",
     "mapping_loss",
+    "ntxent_loss",
     "pair_distances",
     "pixel_scaled_weights",
     "recon_loss",
@@ -102,6 +112,11 @@ class LSRTrainCfg:
     lr_steps: tuple[tuple[int, float], ...] = ()
     """``(epoch, lr)`` pairs: from that 0-based epoch on, that learning rate (the authors' code:
     ``((20, 1e-4), (300, 1e-5))``); epochs ascending."""
+    objective: str = "pairwise"
+    """``pairwise``: Paper B's action term (above); ``ntxent``: Paper E's CE-Siamese loss over
+    the no-action pairs (Siamese models only)."""
+    temperature: float = 0.5
+    """Temperature of the ``ntxent`` objective (Paper E names none; SimCLR's 0.5)."""
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.dm_every < 1:
@@ -130,7 +145,19 @@ class LSRTrainCfg:
                 f"{self.lr_steps!r}"
             )
         object.__setattr__(self, "lr_steps", tuple(steps))
+        if self.objective not in OBJECTIVES:
+            raise ConfigError(f"objective must be one of {OBJECTIVES}, got {self.objective!r}")
+        if self.objective == "ntxent" and self.model.kind != "siamese":
+            raise ConfigError(
+                "the ntxent objective (Paper E's CE-Siamese) trains an encoder alone: use "
+                "--model siamese, or the pairwise objective for a VAE or AE"
+            )
+        if not self.temperature > 0:
+            raise ConfigError(f"temperature must be > 0, got {self.temperature}")
 
+
+OBJECTIVES = ("pairwise", "ntxent")
+"""Choices of :attr:`LSRTrainCfg.objective`."""
 
 ACTION_LATENTS = ("mean", "sample")
 """Choices of :attr:`LSRTrainCfg.action_latent`."""
@@ -229,6 +256,25 @@ def action_codes(mu: Any, logvar: Any, how: str) -> Any:
     return reparameterise(mu, logvar)
 
 
+def ntxent_loss(z1: Any, z2: Any, temperature: float) -> Any:
+    """Paper E's eq. E.2 averaged over the ``2N`` codes of ``N`` similar pairs ``(N, D)``.
+
+    For code ``i`` with partner ``j``: ``−log(exp(s_ij / t) / Σ_{k ≠ i} exp(s_ik / t))`` with
+    ``s`` the cosine similarity; every code but ``i`` and ``j`` is a negative. Zero pairs give 0.
+    """
+    import torch
+    import torch.nn.functional as F
+
+    n = len(z1)
+    if n == 0:
+        return z1.new_zeros(())
+    z = F.normalize(torch.cat([z1, z2]), dim=1)
+    logits = z @ z.T / temperature
+    logits = logits.masked_fill(torch.eye(2 * n, dtype=torch.bool, device=z.device), -torch.inf)
+    partner = torch.cat([torch.arange(n, 2 * n), torch.arange(n)]).to(z.device)
+    return F.cross_entropy(logits, partner)
+
+
 def recon_loss(x_hat: Any, x: Any) -> Any:
     """Squared error summed over pixels and channels, averaged over the batch."""
     return ((x_hat - x) ** 2).flatten(1).sum(1).mean()
@@ -274,6 +320,14 @@ def mapping_loss(
         recon = 0.5 * (recon_loss(out1[0], x1) + recon_loss(out2[0], x2))
     if out1[2] is not None:
         kl = 0.5 * (kl_loss(out1[1], out1[2]) + kl_loss(out2[1], out2[2]))
+    if cfg.objective == "ntxent":  # a Siamese model: no reconstruction, no KL
+        import torch.nn.functional as F
+
+        z1, z2 = F.normalize(out1[1], dim=1), F.normalize(out2[1], dim=1)
+        similar = a == 0
+        act = ntxent_loss(out1[1][similar], out2[1][similar], cfg.temperature)
+        return {"loss": act, "recon": recon, "kl": kl, "action": act.detach(),
+                "dist": pair_distances(z1, z2, cfg.p).detach()}  # fmt: skip
     d = pair_distances(
         action_codes(out1[1], out1[2], cfg.action_latent),
         action_codes(out2[1], out2[2], cfg.action_latent),

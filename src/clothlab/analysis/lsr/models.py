@@ -25,6 +25,11 @@ linear to 128 × (S/128)², then transposed 3 × 3 stride-2 convolutions (128 �
 stride-4) after the first two, and a sigmoid. Dropout 0.3. The stem convolution, the heads and
 the decoder's first linear layer start from N(0, 0.02²) weights, as there. The side must be a
 multiple of 128.
+
+``shallow`` (``arch="shallow"``, Siamese only): the encoder of Paper E's PC- and CE-Siamese
+(its appendix): 2 × 2 max pooling, two 4 × 4 convolutions (unpadded, ReLU), 7 × 7 max pooling and
+a fully connected layer to the latent code with a ReLU. Paper E gives no channel counts; clothlab
+uses 32 and 64 (≈ 0.26 M parameters at 256 px, latent 12).
 """
 
 from __future__ import annotations
@@ -48,8 +53,12 @@ __all__ = [
 MODEL_KINDS = ("vae", "ae", "siamese")
 """``vae``: Paper B; ``ae``: deterministic autoencoder; ``siamese``: encoder only."""
 
-ARCHS = ("resnet", "tiny")
-"""Network layouts: clothlab's sized ResNet, or the authors' tiny ResNet."""
+ARCHS = ("resnet", "tiny", "shallow")
+"""Network layouts: clothlab's sized ResNet, the authors' tiny ResNet, or Paper E's shallow
+Siamese encoder."""
+
+SHALLOW_CHANNELS = (32, 64)
+"""Channels of the shallow encoder's two convolutions (Paper E gives none)."""
 
 TINY_SIDE_MULTIPLE = 128
 """The tiny network halves the side 7 times (stride 2, 4, 2, 4 and a 2 × 2 pool)."""
@@ -77,8 +86,9 @@ class VAECfg:
     max_channels: int = 128
     """Cap on the channel count."""
     arch: str = "resnet"
-    """``resnet`` (the layout above, sized by the fields before) or ``tiny`` (the authors'
-    network, see the module docstring; ``width`` … ``max_channels`` do not apply)."""
+    """``resnet`` (the layout above, sized by the fields before), ``tiny`` (the authors'
+    network) or ``shallow`` (Paper E's Siamese encoder; Siamese only); see the module
+    docstring; ``width`` … ``max_channels`` apply to ``resnet`` only."""
 
     def __post_init__(self) -> None:
         if self.kind not in MODEL_KINDS:
@@ -87,7 +97,16 @@ class VAECfg:
             raise UnknownNameError("mapping model architecture", self.arch, ARCHS)
         if min(self.latent_dim, self.width, self.n_stages, self.blocks_per_stage) < 1:
             raise ConfigError("latent_dim, width, n_stages and blocks_per_stage must be >= 1")
-        if self.arch == "tiny":
+        if self.arch == "shallow":
+            if self.kind != "siamese":
+                raise ConfigError(
+                    "the shallow network is Paper E's Siamese encoder and has no decoder; use "
+                    "--model siamese, or another preset for a VAE or AE"
+                )
+            if self.image_size < 32:
+                raise ConfigError(f"the shallow network needs images of >= 32 px, got "
+                                  f"{self.image_size}")  # fmt: skip
+        elif self.arch == "tiny":
             if self.image_size % TINY_SIDE_MULTIPLE or self.image_size < TINY_SIDE_MULTIPLE:
                 raise ConfigError(
                     f"the tiny (authors') network needs an image side that is a multiple of "
@@ -116,6 +135,7 @@ PRESETS: dict[str, VAECfg] = {
     "cpu": VAECfg(),
     "paper": VAECfg(width=32, n_stages=6, blocks_per_stage=2, max_channels=512),
     "authors": VAECfg(arch="tiny"),
+    "shallow": VAECfg(kind="siamese", arch="shallow"),
 }
 """Named model sizes (see the module docstring)."""
 
@@ -218,16 +238,26 @@ def _modules() -> dict[str, type]:
         ]  # fmt: skip
         return trunk, flat, c, side, body
 
+    def shallow_parts(cfg: VAECfg) -> tuple[list, int, int, int, list]:
+        c1, c2 = SHALLOW_CHANNELS
+        side = ((cfg.image_size // 2) - 6) // 7  # two unpadded 4 × 4 convolutions, pool 7
+        trunk = [
+            nn.MaxPool2d(2), nn.Conv2d(3, c1, 4), nn.ReLU(), nn.Conv2d(c1, c2, 4), nn.ReLU(),
+            nn.MaxPool2d(7), nn.Flatten(),
+        ]  # fmt: skip
+        return trunk, c2 * side**2, c2, side, []
+
     class MappingModel(nn.Module):
         """Encoder (+ decoder unless Siamese); ``encode`` → (mu, logvar or None)."""
 
         def __init__(self, cfg: VAECfg):
             super().__init__()
             self.cfg = cfg
-            parts = tiny_parts if cfg.arch == "tiny" else resnet_parts
+            parts = {"tiny": tiny_parts, "shallow": shallow_parts}.get(cfg.arch, resnet_parts)
             trunk, flat, self.bottleneck, self.side, body = parts(cfg)
             out = 2 * cfg.latent_dim if cfg.kind == "vae" else cfg.latent_dim
-            self.encoder = nn.Sequential(*trunk, nn.Linear(flat, out))
+            head = [nn.ReLU()] if cfg.arch == "shallow" else []  # Paper E: FC(x4, 12, relu)
+            self.encoder = nn.Sequential(*trunk, nn.Linear(flat, out), *head)
             self.decoder = None
             if cfg.kind != "siamese":
                 self.fc = nn.Linear(cfg.latent_dim, flat)

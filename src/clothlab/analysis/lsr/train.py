@@ -114,6 +114,8 @@ def _epoch(model, opt, data, x_all, cfg, epoch, dm, device) -> dict[str, float]:
 
     idx, flags = data.index_pairs, data.a
     order = np.random.default_rng([cfg.seed, epoch]).permutation(len(idx))
+    if cfg.objective == "ntxent":  # batches of similar pairs only (Paper E's CE-Siamese)
+        order = order[flags[order] == 0]
     beta, dists = beta_at(epoch, cfg), []
     for group in opt.param_groups:
         group["lr"] = lr_at(epoch, cfg)
@@ -374,6 +376,9 @@ def encode(
     """Posterior means and log-variances ``(N, D)`` of ``(N, S, S, 3)`` images.
 
     ``images`` are uint8 RGB, or floats in [0, 1]. ``logvar`` is ``None`` for AE/Siamese runs.
+    A run trained with the ``ntxent`` objective compares codes by their direction alone, so its
+    codes are returned at unit length (the roadmap's L1 distances then order like the loss's
+    cosine similarities, for nearby codes).
     """
     import torch
 
@@ -392,7 +397,10 @@ def encode(
             mus.append(mu.cpu().numpy())
             lvs.append(None if lv is None else lv.cpu().numpy())
     logvar = None if not lvs or lvs[0] is None else np.concatenate(lvs)
-    return (np.concatenate(mus) if mus else np.zeros((0, run.cfg.model.latent_dim))), logvar
+    mu = np.concatenate(mus) if mus else np.zeros((0, run.cfg.model.latent_dim), np.float32)
+    if run.cfg.objective == "ntxent":
+        mu = mu / np.maximum(np.linalg.norm(mu, axis=1, keepdims=True), 1e-12)
+    return mu, logvar
 
 
 def decode(run: MappingRun, z: np.ndarray, batch_size: int = 64) -> np.ndarray:
