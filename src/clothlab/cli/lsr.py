@@ -246,9 +246,10 @@ def _register_train(group: argparse._SubParsersAction) -> None:
     t.add_argument(
         "--temperature",
         type=float,
-        default=0.5,
+        default=0.2,
         metavar="T",
-        help="temperature of the ntxent objective (default 0.5)",
+        help="temperature of the ntxent objective (default 0.2: the best of 0.1, 0.2 and 0.5 on "
+        "box stacking, docs/lsr.md)",
     )
     t.add_argument(
         "--dm-fixed",

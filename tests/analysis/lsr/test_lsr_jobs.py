@@ -158,3 +158,13 @@ def test_task_defaults_train_the_folding_apn_longer_than_paper_b_stacking():
     assert task_defaults("stacking-normal")["apn_epochs"] == 500  # Paper B
     assert task_defaults("folding-towel-corners")["apn_epochs"] == 2000  # measured, docs/lsr.md
     assert task_defaults("something-else")["apn_epochs"] == 500
+
+
+def test_the_eval_report_names_how_the_mapping_was_trained():
+    from clothlab.analysis.lsr.jobs_eval import _objective
+
+    assert _objective({"objective": "ntxent", "temperature": 0.2}, True).startswith(
+        "trained with the NT-Xent loss"
+    )
+    assert _objective({"objective": "pairwise"}, True) == "action term on"
+    assert _objective({}, False) == "action term off"  # a record from before the objectives

@@ -246,7 +246,8 @@ def test_mapping_loss_with_ntxent_uses_only_the_similar_pairs():
     out = mapping_loss((None, mu1, None, mu1), (None, mu2, None, mu2), x, x, a, beta=1.0,
                        dm=7.0, cfg=cfg)  # fmt: skip
     keep = a == 0
-    assert out["loss"].item() == pytest.approx(ntxent_loss(mu1[keep], mu2[keep], 0.5).item())
+    want = ntxent_loss(mu1[keep], mu2[keep], cfg.temperature).item()
+    assert out["loss"].item() == pytest.approx(want)
     assert out["recon"].item() == 0.0 and out["kl"].item() == 0.0
     assert out["dist"].shape == (5,)  # reported for every pair, between unit-length codes
     assert out["dist"].max().item() <= 2 * np.sqrt(3) + 1e-6

@@ -195,7 +195,7 @@ def train_job(
     gamma: float | None = None,
     precision: str = "fp32",
     objective: str = "pairwise",
-    temperature: float = 0.5,
+    temperature: float = 0.2,
     dm_fixed: float | None = None,
     resume: bool = True,
     progress: bool = True,

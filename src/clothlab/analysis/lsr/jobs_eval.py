@@ -199,6 +199,8 @@ def eval_job(
                 "kind": cfg.model.kind,
                 "latent_dim": cfg.model.latent_dim,
                 "action_term": cfg.use_action_term,
+                "objective": cfg.objective,
+                "temperature": cfg.temperature,
                 "epochs": cfg.epochs,
                 "image_size": cfg.model.image_size,
             },
@@ -229,6 +231,14 @@ def _f(v: Any, digits: int = 1) -> str:
     if v is None or (isinstance(v, float) and not np.isfinite(v)):
         return "—"
     return f"{v:.{digits}f}"
+
+
+def _objective(model: dict[str, Any], with_term: bool) -> str:
+    """How the mapping was trained, for the report's first line."""
+    if model.get("objective") == "ntxent":
+        return (f"trained with the NT-Xent loss over no-action pairs (Paper E's CE-Siamese), "
+                f"temperature {model['temperature']:g}")  # fmt: skip
+    return f"action term {'on' if with_term else 'off'}"
 
 
 def eval_markdown(record: dict[str, Any]) -> str:
@@ -268,7 +278,7 @@ def eval_markdown(record: dict[str, Any]) -> str:
         f"# LSR evaluation — {task}",
         "",
         f"Model: {m['kind']}, latent {m['latent_dim']}, {m['image_size']} px, {m['epochs']} "
-        f"epochs, action term {'on' if with_term else 'off'}; τ = {record['tau']:.4g}. "
+        f"epochs, {_objective(m, with_term)}; τ = {record['tau']:.4g}. "
         f"Hold-out: {record['holdout']['source']} ({record['holdout']['n_images']} images); "
         f"{record['n_start_goal_pairs']} random start/goal pairs, seed {record['seed']}.",
         "",

@@ -115,8 +115,10 @@ class LSRTrainCfg:
     objective: str = "pairwise"
     """``pairwise``: Paper B's action term (above); ``ntxent``: Paper E's CE-Siamese loss over
     the no-action pairs (Siamese models only)."""
-    temperature: float = 0.5
-    """Temperature of the ``ntxent`` objective (Paper E names none; SimCLR's 0.5)."""
+    temperature: float = 0.2
+    """Temperature of the ``ntxent`` objective. Paper E names none; of 0.1, 0.2 and 0.5
+    (SimCLR's) on box stacking at 256 px, 0.2 was the one whose roadmaps were right
+    (``benchmarks/results/lsr-gpu-siamese/``)."""
 
     def __post_init__(self) -> None:
         if self.epochs < 1 or self.batch_size < 1 or self.dm_every < 1:
