@@ -2,19 +2,20 @@
 
 Reruns trial ``--trial`` of the run in ``--run`` (its ``run.json``: task, start, shirt, head,
 seeds) with ``StrategyDressing.floor_sweep_m`` set to ``--sweep`` and
-``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer
-the centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
-``StrategyDressing.release_lift_m`` to it, ``--gr2-wait`` to let the shirt hang longer before
-GR2's pinch, ``--jersey-stretch`` to give the shirt a softer
-(or stiffer) knit, ``--collar-stretch`` to give it a rib-knit neckband, writes the trial's folder
-under ``--out`` and prints its MAN result, its notes and where the neck ring ended. On the CPU
-a trial is deterministic, so everything before the descent repeats the original trial. The
-floor steps come from the command line only: left out, each is off here (the baseline has had
-them on since 2026-12-24: ``--sweep 0.05 --pull 0.05 --sweep-after-pull --twist 0.25``). A run
-from before 2026-12-24 (no ``layout`` in its ``run.json``) is rerun as it was made: the table
+``StrategyDressing.floor_pull_m`` to ``--pull`` (default 0), ``--steer ring_oracle`` to steer the
+centring by the simulated neck ring (privileged state) and, where ``--lift`` is given,
+``StrategyDressing.release_lift_m`` to it, ``--gr2-wait`` to let the shirt hang longer before GR2's
+pinch, ``--cloth-gain`` to scale the camera's offset estimate (0: the opening counts as found at
+the first step, so the team goes down from the pre-position at once), ``--jersey-stretch`` to give
+the shirt a softer (or stiffer) knit, ``--collar-stretch`` to give it a rib-knit neckband, writes
+the trial's folder under ``--out`` and prints its MAN result, its notes and where the neck ring
+ended. On the CPU a trial is deterministic, so everything before the descent repeats the original
+trial. The floor steps come from the command line only: left out, each is off here (the baseline
+has had them on since 2026-12-24: ``--sweep 0.05 --pull 0.05 --sweep-after-pull --twist 0.25``). A
+run from before 2026-12-24 (no ``layout`` in its ``run.json``) is rerun as it was made: the table
 layout, no neckband, the 3 cm centring range, unless the options say otherwise. The IK model's
-table follows the scene's (with ``--table-drop`` too, since 2026-12-24; before, it stayed at
-the layout's height), so earlier ``--table-drop`` results repeat only with their code.
+table follows the scene's (with ``--table-drop`` too, since 2026-12-24; before, it stayed at the
+layout's height), so earlier ``--table-drop`` results repeat only with their code.
 
 Usage: ``python benchmarks/dressing_sweep.py --run DIR --trial 3 --sweep 0.05 [--pull 0.05]
 --out DIR``.
@@ -110,6 +111,9 @@ def main() -> None:
         metavar="S",
         help="GR2's wait for the hanging shirt to come to rest [s] (default 1.0)",
     )
+    ap.add_argument("--cloth-gain", type=float, default=None, metavar="K",
+                    help="StrategyDressing.cloth_gain for the cloth_centroid steering (default "
+                    "1.9; 0: go down from the pre-position at once)")  # fmt: skip
     ap.add_argument("--out", type=Path, required=True, help="folder for the rerun trial")
     a = ap.parse_args()
     from clothlab.platform.recording import read_recording
@@ -168,6 +172,10 @@ def main() -> None:
         strategy.free_balance = a.balance
     if a.steer is not None:
         strategy.steer_by = a.steer
+    if a.cloth_gain is not None:
+        if a.cloth_gain < 0.0:
+            ap.error(f"--cloth-gain must be at least 0, got {a.cloth_gain}")
+        strategy.cloth_gain = a.cloth_gain
     if a.table_drop:
         _drop_table(a.table_drop)
     if a.jersey_stretch is not None:

@@ -8,7 +8,10 @@ two picture measures against the truth, the neck ring's area centroid off the he
 
 - the centroid of the cloth seen on the head (``vision.head_cloth_centroid``, the
   ``cloth_centroid`` steering's input), and
-- the free-area difference of the head's two halves (``head_free_halves``, the baseline's).
+- the free-area difference of the head's two halves (``head_free_halves``, the baseline's), and
+- the chord: where a straight edge along the formation would cut the head's circle into the
+  seen part and the covered part, on the side the cloth's centroid lies (``chord_offset``: the
+  held collar is a slit along the formation, and a panel lying on the crown ends at it).
 
 For frames with at least ``--seen`` of the head visible and the ring's centroid within the
 head's radius of its axis in y (a ring farther off has left the crown: nothing to centre) it
@@ -79,9 +82,30 @@ def frames(path: Path, seen_states: set) -> tuple[list[tuple], float]:
         cloth, seen = head_cloth_centroid(obs, place.xy_m, place.head.radius_m)
         low, high = head_free_halves(obs, place.xy_m, place.head.radius_m, np.pi / 2)
         truth = ring_offset(pos, ring, place.xy_m)[1]
-        out.append((float(t), float(truth), np.nan if cloth is None else float(cloth[1]),
-                    seen, low - high))  # fmt: skip
+        cloth_y = np.nan if cloth is None else float(cloth[1])
+        out.append((float(t), float(truth), cloth_y, seen, low - high,
+                    chord_offset(seen, cloth_y, place.head.radius_m)))  # fmt: skip
     return out, place.head.radius_m
+
+
+def chord_offset(seen: float, cloth_y: float, radius_m: float) -> float:
+    """The y of the chord parallel to the formation that leaves ``seen`` of the circle free.
+
+    The covered part is the circular segment on the side of the cloth's centroid; its area
+    fraction ``1 − seen`` fixes the chord's distance ``h·R`` from the centre through
+    ``π (1 − seen) = acos h − h √(1 − h²)``. NaN without cloth on the head.
+    """
+    from scipy.optimize import brentq
+
+    if np.isnan(cloth_y) or cloth_y == 0.0:
+        return np.nan
+    covered = min(max(1.0 - seen, 0.0), 1.0)
+
+    def f(h):
+        return np.arccos(h) - h * np.sqrt(1.0 - h * h) - np.pi * covered
+
+    h = brentq(f, -1.0, 1.0)
+    return float(np.sign(cloth_y) * h * radius_m)
 
 
 def fit(rows: np.ndarray, column: int, gain: float | None = None) -> dict:
@@ -177,7 +201,11 @@ def main() -> None:
         ap.error("no snapshots near centring steps: record with --snapshot-every S")
     arr = np.array(rows, dtype=float)
     use = arr[(arr[:, 3] >= a.seen) & (np.abs(arr[:, 1]) <= min(radius))]
-    fits = {"cloth_centroid_y": fit(use, 2, a.gain), "free_difference": fit(use, 4)}
+    fits = {
+        "cloth_centroid_y": fit(use, 2, a.gain),
+        "free_difference": fit(use, 4),
+        "chord": fit(use, 5),
+    }
     print(f"{len(use)} of {len(arr)} frames with at least {a.seen:.0%} of the head seen and "
           f"the ring within {100 * min(radius):.1f} cm of the axis in y")  # fmt: skip
     for name, f in fits.items():
@@ -189,7 +217,14 @@ def main() -> None:
               f"(ring y spread {100 * f['truth_rms_m']:.2f} cm); signs agree "
               f"{f['signs_agree']:.0%}")  # fmt: skip
     if a.json:
-        cols = ("time_s", "ring_y_m", "cloth_centroid_y_m", "head_seen", "free_difference")
+        cols = (
+            "time_s",
+            "ring_y_m",
+            "cloth_centroid_y_m",
+            "head_seen",
+            "free_difference",
+            "chord_m",
+        )
         a.json.write_text(json.dumps({"recordings": per, "seen_min": a.seen, "fits": fits,
                                       "frames": [dict(zip(cols, r, strict=True)) for r in rows]},
                                      indent=1, allow_nan=True))  # fmt: skip
