@@ -23,12 +23,6 @@ import time
 import numpy as np
 
 
-def _patch(mesh, vertex: int) -> list[int]:
-    """The vertex and its one-ring (the patch a Task 3 pinch holds)."""
-    faces = np.asarray(mesh.faces)
-    return sorted(set(faces[(faces == vertex).any(axis=1)].ravel().tolist()))
-
-
 def _ring_view(pos: np.ndarray, ring, axis: np.ndarray) -> dict[str, float]:
     """Area enclosed by the ring's top view [m²] and its extent across ``axis`` [m]."""
     p = pos[list(ring), :2]
@@ -70,10 +64,12 @@ def run(bend: float, stretch: float, hold_s: float) -> dict[str, float]:
     finally:
         world_mod.ClothWorld._soften_collar = soften
     left, right = mesh.vertex("neck_left"), mesh.vertex("neck_right")
-    pl, pr = _patch(mesh, left), _patch(mesh, right)
+    p0 = world.positions()
+    from clothlab.platform.grasp import pinch_patch
+
+    pl, pr = (pinch_patch(np.array([v]), p0, mesh.faces, p0[v]).tolist() for v in (left, right))
     world.anchor("L", pl)
     world.anchor("R", pr)
-    p0 = world.positions()
     a0, b0 = p0[pl].copy(), p0[pr].copy()
     mid = 0.5 * (p0[left] + p0[right])
     axis = p0[right] - p0[left]

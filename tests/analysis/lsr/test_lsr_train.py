@@ -168,3 +168,14 @@ def test_a_ce_siamese_run_trains_on_similar_pairs_and_encodes_unit_codes(data_di
     assert all(h["dm"] == 0.0 for h in hist)  # d_m plays no part
     mu, logvar = encode(load_run(tmp_path / "run"), load_pair_dataset(data_dir).images[:6])
     assert logvar is None and np.allclose(np.linalg.norm(mu, axis=1), 1.0, atol=1e-5)
+
+
+def test_a_ce_siamese_run_on_data_without_no_action_pairs_is_refused(tmp_path):
+    cfg = StackPairsCfg(n_pairs=6, no_action_fraction=0.0, seed=2,
+                        render=StackRenderCfg(image_size=32))  # fmt: skip
+    data = write_stacking_dataset(tmp_path / "d", cfg)
+    train = LSRTrainCfg(model=VAECfg.preset("shallow", image_size=32), objective="ntxent",
+                        epochs=1)  # fmt: skip
+    with pytest.raises(ConfigError, match="no no-action pairs"):
+        train_mapping(data, train, tmp_path / "run", progress=False)
+    assert not (tmp_path / "run").exists()  # nothing written

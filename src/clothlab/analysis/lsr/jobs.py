@@ -239,8 +239,8 @@ def train_job(
     if width is not None:
         if VAECfg.preset(preset).arch != "resnet":
             raise ConfigError(
-                f"--width sizes clothlab's ResNet; the {preset} preset is the authors' fixed "
-                "network (leave --width out, or pick --preset cpu or paper)"
+                f"--width sizes clothlab's ResNet; the {preset} preset is a fixed network "
+                "(leave --width out, or pick --preset cpu or paper)"
             )
         overrides["width"] = width
     if epochs < 1 or batch_size < 1:

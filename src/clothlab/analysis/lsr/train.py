@@ -257,6 +257,11 @@ def train_mapping(
             f"the data hold {data.images.shape[1:]} images but the model expects "
             f"{cfg.model.image_size} px; set LSRTrainCfg.model.image_size"
         )
+    if cfg.objective == "ntxent" and not (np.asarray(data.a) == 0).any():
+        raise ConfigError(
+            f"{data_dir} has no no-action pairs, the only ones the ntxent objective trains on; "
+            "make the dataset with a --no-action-fraction above 0 or use the pairwise objective"
+        )
     out = Path(out_dir)
     cfg_json = json.loads(json.dumps(asdict(cfg)))
     data_id = hashlib.sha256(
