@@ -774,6 +774,50 @@ def test_the_camera_baseline_is_the_baseline_with_the_cloth_centroid_steering():
     assert own == {"name", "description", "steer_by"}  # everything else is the baseline's
 
 
+def test_the_blind_ablation_is_the_baseline_without_the_centring():
+    from clothlab.protocols.baselines.dressing import STEER_BY, StrategyDressing
+    from clothlab.protocols.strategies import get_strategy
+
+    blind = get_strategy("dressing-blind")
+    assert issubclass(blind, StrategyDressing) and blind.steer_by == "none" in STEER_BY
+    own = {k for k in vars(blind) if not k.startswith("_")}
+    assert own == {"name", "description", "steer_by"}  # everything else is the baseline's
+
+
+def test_without_the_centring_the_team_goes_down_at_the_first_step_where_it_is():
+    """``steer_by = "none"``: the picture (the head hidden under cloth, which the free-area rule
+    would step down from) is taken and recorded, the team neither moves sideways nor steps
+    down, and the descent starts from there."""
+    from clothlab.cloth.tshirt import get_tshirt
+    from clothlab.platform.head import HeadCfg
+    from clothlab.platform.head_scene import HeadPlacementCfg
+    from clothlab.protocols.strategies import get_strategy
+
+    shirt = get_tshirt("hm-s")
+    head = HeadPlacementCfg(head=HeadCfg(size="sh", neck_length_m=shirt.neck_length_m),
+                            xy_m=(0.0, 0.0))  # fmt: skip
+    s = get_strategy("dressing-blind")()
+    moves = []
+    s._go = lambda trial, centre, opening, yaw: moves.append(np.array(centre, float))
+    s._approach = s._go
+    s._retreat = lambda trial, hover: None
+    s._forces = lambda trial, obs=None: {"left": np.zeros(3), "right": np.zeros(3)}
+    s._too_strong = lambda trial, obs=None: False
+    s._ring_offset = lambda trial, h: np.array([0.0, -0.03])
+    s._opening_offset = lambda *a: pytest.fail("the blind ablation reads no opening offset")
+    descended = []
+    s._descend = lambda trial, h, table_z, centre, rng: descended.append(centre.copy()) or True
+    trial, events = _centring_trial(shirt, lambda: _head_picture((-1.0, 1.0)))
+    hover = s._hover_height(head, shirt, 0.73)
+    assert s._attempt(trial, head, 0.73, hover, np.random.default_rng(0))
+    steps = [d for k, d in events if k == "centring"]
+    assert len(steps) == 1 and steps[0]["ring_offset_m"] == [0.0, -0.03]
+    assert [k for k, _ in events].count("opening_found") == 1
+    assert len(descended) == 1
+    np.testing.assert_allclose(descended[0], moves[-1])  # from where the way down ended
+    np.testing.assert_allclose(descended[0][:2], head.xy_m, atol=1e-9)  # over the known axis
+
+
 def test_the_first_move_goes_up_then_across_without_widening_the_collar():
     """MAN's first move from a hold: straight up, then straight across, the hands in step, so
     their distance never exceeds its value at either end of a line; out of reach, the joint

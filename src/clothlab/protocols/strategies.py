@@ -13,6 +13,7 @@ from clothlab.registry import lookup
 
 def _builtin() -> dict[str, type]:
     from clothlab.protocols.baselines.dressing import StrategyDressing
+    from clothlab.protocols.baselines.dressing_blind import StrategyDressingBlind
     from clothlab.protocols.baselines.dressing_camera import StrategyDressingCamera
     from clothlab.protocols.baselines.idle import StrategyIdle
     from clothlab.protocols.baselines.tablecloth_spread import StrategyTableclothSpread
@@ -23,6 +24,7 @@ def _builtin() -> dict[str, type]:
         StrategyTowelFold,
         StrategyDressing,
         StrategyDressingCamera,
+        StrategyDressingBlind,
         StrategyIdle,
     )
     return {s.name: s for s in builtin}

@@ -132,12 +132,14 @@ def centring_move(left: float, right: float, gain_m: float) -> float:
     return gain_m * (left - right)
 
 
-STEER_BY = ("free_area", "ring_oracle", "cloth_centroid")
+STEER_BY = ("free_area", "ring_oracle", "cloth_centroid", "none")
 """How the centring finds the opening: ``free_area`` (the top view's free halves of the head,
 the baseline), ``ring_oracle`` (the simulated neck ring's centroid: privileged state, for
-diagnosing the motion, not for score sheets) or ``cloth_centroid`` (the top view's cloth lying
+diagnosing the motion, not for score sheets), ``cloth_centroid`` (the top view's cloth lying
 on the head, whose centroid follows the ring's: :func:`~clothlab.protocols.baselines.vision.
-head_cloth_centroid`)."""
+head_cloth_centroid`) or ``none`` (no centring: the opening counts as found at the first step,
+so the team goes down from where the pre-position and the way down left it; the vision
+ablation ``dressing-blind``)."""
 
 
 def ring_offset(positions: np.ndarray, neck_ring, axis_xy) -> np.ndarray:
@@ -525,7 +527,7 @@ class StrategyDressing(Strategy):
                 trial.episode.event("dressing_restart", reason="force")
                 return False
         floor = self._lowest(head, table_z, (hx, hy), wide)
-        guided = self.steer_by != "free_area"  # steered by an estimate of the ring's offset
+        guided = self.steer_by in ("ring_oracle", "cloth_centroid")  # by the ring's offset
         for _ in range(self.dressing_steps):  # 3. centre the opening on the head
             obs = trial.observe()  # one picture and one force reading per step
             if self._too_strong(trial, obs):
@@ -540,7 +542,9 @@ class StrategyDressing(Strategy):
                 "centring", free=[left, right], rim_cloth=self._rim_cloth(obs, head, yaw),
                 y_m=float(centre[1]), z_m=float(centre[2]), ring_offset_m=truth, **record,
             )  # fmt: skip  # the loop's record: does the team move the opening towards the head?
-            if guided:
+            if self.steer_by == "none":
+                ready = True
+            elif guided:
                 ready = offset is not None and abs(offset) <= self.oracle_tolerance_m
             else:
                 ready = self.opening_ready(left, right)
