@@ -97,6 +97,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     rep.add_argument("dir", metavar="DIR", help="a run folder of 'clothlab protocol run'")
     rep.set_defaults(run=run_report)
+    join = group.add_parser(
+        "join",
+        help="join the folders of one run shared with --only into one run folder",
+        description="Copies the finished trials of the run folders DIR… (the parts of one run, "
+        "e.g. made with 'protocol run --only' on several machines) into OUT and writes its "
+        "score sheets. Every folder must hold the same run (config, seeds, grasp model); a "
+        "trial found twice must be the same trial, and nothing in OUT is replaced. OUT may be "
+        "new, empty, or a folder of the same run. Nothing is simulated.",
+        epilog="Example: clothlab protocol join runs/sh-pg2 runs/sh-pg2-vm runs/sh-pg2-gpu",
+    )
+    join.add_argument("out", metavar="OUT", help="the joined run folder")
+    join.add_argument("dirs", nargs="+", metavar="DIR", help="run folders of 'protocol run'")
+    join.set_defaults(run=run_join)
     cmp_ = group.add_parser(
         "compare",
         help="one table of many runs beside the published real-robot baselines",
@@ -234,6 +247,20 @@ def run_report(args: argparse.Namespace) -> int:
 
     sheet = write_report(Path(args.dir), rejudge=True)
     _print_summary(sheet, Path(args.dir))
+    return 0
+
+
+def run_join(args: argparse.Namespace) -> int:
+    """Join the folders of one run."""
+    from pathlib import Path
+
+    from clothlab.protocols.join import join_runs
+
+    sheet, taken = join_runs(Path(args.out), [Path(d) for d in args.dirs])
+    n = len(taken)
+    print(f"joined {n} trial{'s' * (n != 1)} into {args.out}: "
+          f"{', '.join(str(k) for k in sorted(taken)) or 'none new'}")  # fmt: skip
+    _print_summary(sheet, Path(args.out))
     return 0
 
 

@@ -370,6 +370,20 @@ def trial_files(out: Path, trial: int) -> dict[str, Any]:
     return files
 
 
+_NOT_IDENTITY = ("trials", "workers", "snapshot_every_s")
+"""Config keys that are not part of a run's identity: a folder resumes (or joins) across them."""
+
+
+def config_differences(old: dict[str, Any], now: dict[str, Any]) -> list[str]:
+    """Where two run configs (``run.json``'s ``config``) differ as runs, in words.
+
+    Keys added to the config since ``old`` was written (Task 3's) read there as their defaults.
+    """
+    now = {k: v for k, v in now.items() if k not in _NOT_IDENTITY}
+    same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None) for k, v in now.items()}
+    return [f"{k} {same[k]!r} there, {now[k]!r} here" for k in now if same[k] != now[k]]
+
+
 def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
     from clothlab.platform.atomic import write_json_atomic
     from clothlab.platform.provenance import provenance
@@ -404,17 +418,11 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
                 f"{out} holds a run whose hands pinched as {written.get(PINCH)!r}; this code "
                 f"pinches as {_pinch_name(cfg.task)!r}. Use another --out (or --overwrite)"
             )
-        free = ("trials", "workers", "snapshot_every_s")  # not part of the run's identity
-        now = {k: v for k, v in cfg.to_dict().items() if k not in free}
-        # keys added since a run was written (Task 3's) read as their defaults
-        same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None)
-                for k, v in now.items()}  # fmt: skip
-        if same != now:
-            differ = ", ".join(f"{k} {same[k]!r} there, {now[k]!r} here" for k in now
-                               if same[k] != now[k])  # fmt: skip
+        differ = config_differences(old, cfg.to_dict())
+        if differ:
             raise ConfigError(
-                f"{out} holds a run with another config ({differ}); use another --out or "
-                "--overwrite"
+                f"{out} holds a run with another config ({', '.join(differ)}); use another "
+                "--out or --overwrite"
             )
         if old["trials"] >= cfg.trials:
             return
