@@ -43,18 +43,41 @@ def test_join_copies_every_finished_trial_and_writes_the_sheet(parts, tmp_path, 
     assert run["config"]["trials"] == 2 and set(run["seeds"]) == {"1", "2"}
     assert [(j["from"], j["trials"]) for j in run["joined"]] == [
         (str(a.resolve()), [1]), (str(b.resolve()), [2])]  # fmt: skip
-    # joining again takes nothing new and changes no trial
+    # joining again takes nothing new and changes no trial, nor the run's record
     before = (trial_dir(out, 1) / RESULT_FILE).stat().st_mtime_ns
     _, taken = join_runs(out, [a, b])
     assert taken == {} and (trial_dir(out, 1) / RESULT_FILE).stat().st_mtime_ns == before
+    assert json.loads((out / RUN_FILE).read_text()) == run
+    # a join of a join keeps who ran what
+    again = tmp_path / "again"
+    join_runs(again, [out])
+    (entry,) = json.loads((again / RUN_FILE).read_text())["joined"]
+    assert entry["trials"] == [1, 2] and [j["trials"] for j in entry["joined"]] == [[1], [2]]
 
 
 def test_join_adds_to_a_folder_of_the_same_run(parts, tmp_path):
+    """Its finished trials stay; an unfinished trial folder (no result) is replaced."""
     a, b = parts
     out = tmp_path / "a-copy"
     shutil.copytree(a, out)
+    trial_dir(out, 2).mkdir(parents=True)
+    (trial_dir(out, 2) / "recording.h5").write_bytes(b"half a trial")
     sheet, taken = join_runs(out, [b])
     assert sorted(taken) == [2] and [t["trial"] for t in sheet["trials"]] == [1, 2]
+    recording = trial_dir(out, 2) / "recording.h5"
+    assert recording.read_bytes() == (trial_dir(b, 2) / "recording.h5").read_bytes()
+
+
+def test_join_never_replaces_a_finished_trial_of_the_target(parts, tmp_path):
+    a, b = parts
+    out = tmp_path / "b-copy"
+    shutil.copytree(b, out)
+    path = trial_dir(out, 2) / RESULT_FILE
+    path.write_text(json.dumps({**json.loads(path.read_text()), "sim_time_s": 9.0}))
+    before = path.read_text()
+    with pytest.raises(ConfigError, match="trial 2 has two different results"):
+        join_runs(out, [a, b])
+    assert path.read_text() == before and not trial_dir(out, 1).exists()
 
 
 def _altered(src, dst, edit):
@@ -63,18 +86,40 @@ def _altered(src, dst, edit):
     return dst
 
 
-def test_join_refuses_another_run_and_writes_nothing(parts, tmp_path):
-    a, b = parts
-
-    def other_start(folder):
+def _edit_run(change):
+    def edit(folder):
         run = json.loads((folder / RUN_FILE).read_text())
-        run["config"]["start"] = "pg1"
+        change(run)
         (folder / RUN_FILE).write_text(json.dumps(run))
 
-    other = _altered(b, tmp_path / "other", other_start)
+    return edit
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (lambda r: r["config"].update(start="pg1"), "start 'pg2' in a, 'pg1' in other"),
+        (lambda r: r["config"].pop("preset"), "preset 'coarse' in a, None in other"),
+        (lambda r: r.update(pinch="patch"), "pinch 'pads' in a, 'patch' in other"),
+        (lambda r: r["seeds"].update({"1": 7}), "trial 1's seed"),
+    ],
+)
+def test_join_refuses_another_run_and_writes_nothing(parts, tmp_path, change, message):
+    a, b = parts
+    other = _altered(b, tmp_path / "other", _edit_run(change))
     out = tmp_path / "joined"
-    with pytest.raises(ConfigError, match=r"another run.*start 'pg2' there, 'pg1' here"):
-        join_runs(out, [a, other])
+    with pytest.raises(ConfigError, match=f"another run.*{message}"):
+        join_runs(out, [a, b, other])  # the odd one out third
+    assert not out.exists()
+
+
+def test_join_refuses_a_run_it_cannot_score_before_writing(parts, tmp_path):
+    a, _ = parts
+    alien = _altered(a, tmp_path / "alien", _edit_run(lambda r: r["config"].update(
+        strategy="nosuch.module:Strategy")))  # fmt: skip
+    out = tmp_path / "joined"
+    with pytest.raises(ConfigError, match="cannot import strategy"):
+        join_runs(out, [alien])
     assert not out.exists()
 
 
@@ -110,5 +155,7 @@ def test_join_refuses_a_target_that_is_not_a_run_and_no_sources(parts, tmp_path)
     assert sorted(p.name for p in busy.iterdir()) == ["notes.txt"]
     with pytest.raises(ConfigError, match="at least one run folder"):
         join_runs(a, [a])
+    with pytest.raises(ConfigError, match="a file, not a folder"):
+        join_runs(busy / "notes.txt", [a])
     with pytest.raises(ConfigError, match="not a protocol run folder"):
         join_runs(tmp_path / "new", [busy])

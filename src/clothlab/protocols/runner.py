@@ -374,14 +374,14 @@ _NOT_IDENTITY = ("trials", "workers", "snapshot_every_s")
 """Config keys that are not part of a run's identity: a folder resumes (or joins) across them."""
 
 
-def config_differences(old: dict[str, Any], now: dict[str, Any]) -> list[str]:
-    """Where two run configs (``run.json``'s ``config``) differ as runs, in words.
+def config_differences(old: dict[str, Any], now: dict[str, Any]) -> list[tuple[str, Any, Any]]:
+    """Where two run configs (``run.json``'s ``config``) differ as runs: (key, old, now) each.
 
     Keys added to the config since ``old`` was written (Task 3's) read there as their defaults.
     """
     now = {k: v for k, v in now.items() if k not in _NOT_IDENTITY}
     same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None) for k, v in now.items()}
-    return [f"{k} {same[k]!r} there, {now[k]!r} here" for k in now if same[k] != now[k]]
+    return [(k, same[k], now[k]) for k in now if same[k] != now[k]]
 
 
 def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
@@ -418,7 +418,9 @@ def _check_run_file(out: Path, cfg: RunCfg, overwrite: bool) -> None:
                 f"{out} holds a run whose hands pinched as {written.get(PINCH)!r}; this code "
                 f"pinches as {_pinch_name(cfg.task)!r}. Use another --out (or --overwrite)"
             )
-        differ = config_differences(old, cfg.to_dict())
+        differ = [
+            f"{k} {a!r} there, {b!r} here" for k, a, b in config_differences(old, cfg.to_dict())
+        ]
         if differ:
             raise ConfigError(
                 f"{out} holds a run with another config ({', '.join(differ)}); use another "
