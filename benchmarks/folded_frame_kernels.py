@@ -29,21 +29,11 @@ def main() -> None:
         ap.error(f"--frames must be at least 1, got {a.frames}")
     import warp as wp
 
-    from clothlab.cloth.objects import get_object
-    from clothlab.cloth.resolution import get_resolution
-    from clothlab.cloth.settle import cloth_mesh
     from clothlab.platform.provenance import provenance
-    from clothlab.platform.scene import SceneCfg, SolverCfg
     from clothlab.platform.world import ClothWorld
-    from self_contact_detection import _folded
+    from self_contact_detection import folded_towel
 
-    scene = SceneCfg(
-        cloth=get_object("towel-big"),
-        resolution=get_resolution("coarse"),
-        solver=SolverCfg(self_contact=True, self_contact_gated=False),
-    )
-    mesh = cloth_mesh(scene)
-    start, _ = _folded(mesh, scene.table.height_m, 2.0 * scene.resolved_material.thickness_m)
+    scene, mesh, start, _ = folded_towel()
     world = ClothWorld(scene, mesh, start)
     world.step_frames(3)
     world.positions()

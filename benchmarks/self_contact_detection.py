@@ -40,10 +40,8 @@ def _folded(mesh, table_z: float, gap_m: float) -> tuple[np.ndarray, np.ndarray]
     return folded, np.array(pairs)
 
 
-def run(mode: str, frames: int) -> dict:
-    """Step the folded towel ``frames`` frames with the detection ``mode``; time and end state."""
-    from newton.solvers import SolverBase
-
+def folded_towel():
+    """The big towel folded in half on the table: scene, mesh, start, mirrored vertex pairs."""
     scene = SceneCfg(
         cloth=get_object("towel-big"),
         resolution=get_resolution("coarse"),
@@ -51,6 +49,14 @@ def run(mode: str, frames: int) -> dict:
     )
     mesh = cloth_mesh(scene)
     start, pairs = _folded(mesh, scene.table.height_m, 2.0 * scene.resolved_material.thickness_m)
+    return scene, mesh, start, pairs
+
+
+def run(mode: str, frames: int) -> dict:
+    """Step the folded towel ``frames`` frames with the detection ``mode``; time and end state."""
+    from newton.solvers import SolverBase
+
+    scene, mesh, start, pairs = folded_towel()
     import newton.solvers as solvers
 
     vbd = solvers.SolverVBD
