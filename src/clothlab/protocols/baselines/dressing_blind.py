@@ -8,10 +8,11 @@ known axis. The top view is still taken and recorded at that step (the ``centrin
 nothing is steered by it.
 
 Why it is registered: the centring is the part of Paper C's baseline that reads the picture,
-and a score sheet of the same team without it says what the picture adds. In three [sh] pg1
-probes (docs/dressing.md, "Going down at once") the neck ring ended round the head's axis in
-two, where the camera-centred baseline had it in none of the same seeds. Not Paper C's baseline:
-its sheets are labelled with this strategy's name.
+and a score sheet of the same team without it says what the picture adds. On the small head's
+five trial seeds (docs/dressing.md, "The vision ablation") it dressed the head in 4 of 5 pg2
+trials and 1 of 5 ft trials, where the camera-centred baseline dressed 2 and 0, and from pg1 it
+left the ring round the head in 3 of 5 (the camera baseline: none). Not Paper C's baseline: its
+sheets are labelled with this strategy's name.
 """
 
 from __future__ import annotations
