@@ -31,8 +31,6 @@ from typing import Any
 from clothlab.errors import ConfigError
 
 _TRIAL = re.compile(r"trial_(\d+)")
-_MARKERS = ("garment_settle", "pinch")
-"""``run.json`` entries beside the config that also make a run's identity."""
 
 
 def _finished_trials(folder: Path) -> dict[int, Path]:
@@ -57,14 +55,15 @@ def _stable(folder: Path) -> dict[str, Any]:
 
 def _check_same_run(first: tuple[Path, dict], other: tuple[Path, dict]) -> None:
     """Refuse ``other`` unless it is the run of ``first`` (config identity, seeds, markers)."""
-    from clothlab.protocols.runner import config_differences
+    from clothlab.protocols.runner import GARMENT_SETTLE, PINCH, config_differences
 
     (a, run_a), (b, run_b) = first, other
     diff = config_differences(run_a["config"], run_b["config"])
     named = {k for k, _, _ in diff}  # and the keys only the first folder has
     diff += [(k, there, here) for k, here, there in config_differences(run_b["config"],
              run_a["config"]) if k not in named]  # fmt: skip
-    diff += [(k, run_a.get(k), run_b.get(k)) for k in _MARKERS if run_a.get(k) != run_b.get(k)]
+    diff += [(k, run_a.get(k), run_b.get(k)) for k in (GARMENT_SETTLE, PINCH)
+             if run_a.get(k) != run_b.get(k)]  # fmt: skip
     seeds_a, seeds_b = run_a.get("seeds", {}), run_b.get("seeds", {})
     diff += [(f"trial {k}'s seed", seeds_a[k], seeds_b[k])
              for k in sorted(set(seeds_a) & set(seeds_b), key=int)
@@ -73,18 +72,6 @@ def _check_same_run(first: tuple[Path, dict], other: tuple[Path, dict]) -> None:
         words = "; ".join(f"{k} {x!r} in {a.name}, {y!r} in {b.name}" for k, x, y in diff)
         raise ConfigError(f"{b} holds another run than {a} ({words}); only the folders of one "
                           "run can be joined")  # fmt: skip
-
-
-def _check_scorable(config: dict[str, Any]) -> None:
-    """Resolve what the sheets will need (task, strategy, object) before anything is written."""
-    from clothlab.cloth.catalog import resolve_cloth
-    from clothlab.protocols.strategies import get_strategy
-    from clothlab.protocols.tasks import get_protocol
-
-    get_protocol(config["task"])
-    get_strategy(config["strategy"])
-    measures = config.get("tshirt_measures")
-    resolve_cloth(config["object_name"], None if measures is None else tuple(measures))
 
 
 def _copy_trial(folder: Path, dest: Path) -> None:
@@ -115,7 +102,7 @@ def join_runs(out: Path, sources: Sequence[Path]) -> tuple[dict[str, Any], dict[
         FolderBusyError: A ``protocol run`` is writing ``out``.
     """
     from clothlab.platform.folder_lock import folder_lock
-    from clothlab.protocols.report import load_run
+    from clothlab.protocols.report import load_run, resolve_run
 
     out = Path(out)
     if out.exists() and not out.is_dir():
@@ -127,7 +114,7 @@ def join_runs(out: Path, sources: Sequence[Path]) -> tuple[dict[str, Any], dict[
     runs = [(p, load_run(p)) for p in paths]
     for other in runs[1:]:
         _check_same_run(runs[0], other)
-    _check_scorable(runs[0][1]["config"])
+    resolve_run(runs[0][1]["config"])  # what the sheets need, before anything is written
     existed = out.exists()
     if existed:  # checked again under the lock; refused here, the folder gets no lock file
         _check_target(out)

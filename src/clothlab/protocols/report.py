@@ -61,21 +61,31 @@ def load_run(out: Path) -> dict[str, Any]:
     return json.loads(path.read_text())
 
 
-def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
-    """The canonical score sheet of a run folder."""
-    from clothlab.cloth.catalog import resolve_cloth, size_m
-    from clothlab.protocols.runner import trial_files
-    from clothlab.protocols.sheet import build_sheet
+def resolve_run(cfg: dict[str, Any]) -> tuple[Any, Any, type]:
+    """What a run's sheet is made from: its protocol, cloth object and strategy class.
+
+    Raises:
+        ConfigError: The config names a task, object or strategy this installation lacks.
+    """
+    from clothlab.cloth.catalog import resolve_cloth
     from clothlab.protocols.strategies import get_strategy
     from clothlab.protocols.tasks import get_protocol
+
+    measures = cfg.get("tshirt_measures")
+    obj = resolve_cloth(cfg["object_name"], None if measures is None else tuple(measures))
+    return get_protocol(cfg["task"]), obj, get_strategy(cfg["strategy"])
+
+
+def build_run_sheet(out: Path, rejudge: bool = True) -> dict[str, Any]:
+    """The canonical score sheet of a run folder."""
+    from clothlab.cloth.catalog import size_m
+    from clothlab.protocols.runner import trial_files
+    from clothlab.protocols.sheet import build_sheet
 
     out = Path(out)
     run = load_run(out)
     cfg = run["config"]
-    spec = get_protocol(cfg["task"])
-    measures = cfg.get("tshirt_measures")
-    obj = resolve_cloth(cfg["object_name"], None if measures is None else tuple(measures))
-    strategy = get_strategy(cfg["strategy"])
+    spec, obj, strategy = resolve_run(cfg)
     trials = _trial_results(out, int(cfg["trials"]), rejudge)
     table = _recorded_table(out, trials, cfg)
     return build_sheet(
