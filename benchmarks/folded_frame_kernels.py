@@ -2,12 +2,16 @@
 
 The big towel folded in half on the table (coarse, two layers, ungated self-contact; the start of
 ``benchmarks/self_contact_detection.py``) is stepped ``--frames`` frames without the captured
-graph, every Warp launch timed to its end (on the CPU a launch runs to completion; the timer
-synchronises anyway). Prints the milliseconds per frame and the launches per frame of each
-kernel, most costly first, and the self-contact pairs VBD found at the end: vertex-triangle
-and edge-edge records, as the contact kernels walk them.
+graph, every Warp launch timed to its end (the timer synchronises the device after each, so on
+CUDA each kernel's figure includes its launch). ``--worlds W`` steps W copies as worlds of one
+batch (:class:`clothlab.platform.batch.ClothBatch`), ``--flat`` the towel lying flat (the
+harness's rows), ``--device cuda`` on the GPU. Prints the milliseconds per frame and the
+launches per frame of each kernel, most costly first, and the self-contact pairs VBD found at
+the end: vertex-triangle and edge-edge records, as the contact kernels walk them.
 
-Usage: ``python benchmarks/folded_frame_kernels.py [--frames 100] [--out FILE]``.
+Usage: ``python benchmarks/folded_frame_kernels.py [--frames 100]
+[--truncation once-per-pair|newton] [--worlds 1] [--flat] [--preset coarse] [--device cpu]
+[--out FILE]``.
 """
 
 from __future__ import annotations
@@ -18,23 +22,44 @@ import json
 import time
 from pathlib import Path
 
+from clothlab.platform.scene import SELF_CONTACT_TRUNCATIONS
+
 
 def main() -> None:
     """Build, time, print."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=100, help="frames to time (default 100)")
     ap.add_argument("--out", type=Path, default=None, help="also write the table as JSON")
+    ap.add_argument(
+        "--truncation",
+        choices=SELF_CONTACT_TRUNCATIONS,
+        default="once-per-pair",
+        help="the self-contact truncation (SolverCfg; default once-per-pair)",
+    )
+    ap.add_argument("--worlds", type=int, default=1, help="copies as worlds of one batch (1)")
+    ap.add_argument("--flat", action="store_true", help="the towel lying flat, not folded")
+    ap.add_argument("--preset", default="coarse", help="resolution preset (coarse)")
+    ap.add_argument("--device", default="cpu", help="cpu or cuda (cpu)")
     a = ap.parse_args()
-    if a.frames < 1:
-        ap.error(f"--frames must be at least 1, got {a.frames}")
+    if a.frames < 1 or a.worlds < 1:
+        ap.error(f"--frames and --worlds must be at least 1, got {a.frames} and {a.worlds}")
+    import numpy as np
     import warp as wp
 
+    from clothlab.platform.batch import ClothBatch
     from clothlab.platform.provenance import provenance
     from clothlab.platform.world import ClothWorld
     from self_contact_detection import folded_towel
 
-    scene, mesh, start, _ = folded_towel()
-    world = ClothWorld(scene, mesh, start)
+    scene, mesh, start, _ = folded_towel(a.truncation, a.preset, a.device)
+    if a.flat:
+        from clothlab.cloth.start import StartCfg, flat_on_table
+
+        start = flat_on_table(mesh, scene.table, np.random.default_rng(0), StartCfg())
+    if a.worlds == 1:
+        world = ClothWorld(scene, mesh, start)
+    else:
+        world = ClothBatch(scene, mesh, np.stack([start] * a.worlds))
     world.step_frames(3)
     world.positions()
     spent, count = collections.Counter(), collections.Counter()
@@ -75,7 +100,9 @@ def main() -> None:
     for r in rows[:12]:
         print(f"{r['ms_per_frame']:7.2f} ms {r['launches_per_frame']:5.1f}×  {r['kernel']}")
     if a.out:
-        out = {"ms_per_frame": 1000.0 * wall / a.frames, "colors": colors, "vertex_triangle": vt,
+        out = {"ms_per_frame": 1000.0 * wall / a.frames, "truncation": a.truncation,
+               "worlds": a.worlds, "flat": a.flat, "preset": a.preset, "device": a.device,
+               "particles": world.particle_count, "colors": colors, "vertex_triangle": vt,
                "edge_edge": ee, "kernels": rows, "provenance": provenance()}  # fmt: skip
         a.out.write_text(json.dumps(out, indent=1))
 

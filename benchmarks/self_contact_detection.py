@@ -3,7 +3,8 @@
 Newton's VBD detects self-contact twice a step by default (``PRE_POST_INIT``: before and after
 the step's initial guess); ``PRE_INIT`` detects once. This times the big towel folded in half on
 the table (two layers, ungated self-contact, coarse) both ways from the same start and compares
-the end states: the largest vertex distance between the two runs, and whether the top layer
+the end states (Newton's own truncation, ``self_contact_truncation="newton"``): the largest
+vertex distance between the two runs, and whether the top layer
 stayed above the bottom one at every mirrored vertex pair (no layer passed through the other).
 
 Usage: ``python benchmarks/self_contact_detection.py [--frames 500] [--out FILE]``.
@@ -40,12 +41,18 @@ def _folded(mesh, table_z: float, gap_m: float) -> tuple[np.ndarray, np.ndarray]
     return folded, np.array(pairs)
 
 
-def folded_towel():
-    """The big towel folded in half on the table: scene, mesh, start, mirrored vertex pairs."""
+def folded_towel(truncation: str = "once-per-pair", preset: str = "coarse", device: str = "cpu"):
+    """The big towel folded in half on the table: scene, mesh, start, mirrored vertex pairs.
+
+    ``truncation`` is ``SolverCfg.self_contact_truncation``.
+    """
     scene = SceneCfg(
         cloth=get_object("towel-big"),
-        resolution=get_resolution("coarse"),
-        solver=SolverCfg(self_contact=True, self_contact_gated=False),
+        resolution=get_resolution(preset),
+        device=device,
+        solver=SolverCfg(
+            self_contact=True, self_contact_gated=False, self_contact_truncation=truncation
+        ),
     )
     mesh = cloth_mesh(scene)
     start, pairs = _folded(mesh, scene.table.height_m, 2.0 * scene.resolved_material.thickness_m)
@@ -56,7 +63,7 @@ def run(mode: str, frames: int) -> dict:
     """Step the folded towel ``frames`` frames with the detection ``mode``; time and end state."""
     from newton.solvers import SolverBase
 
-    scene, mesh, start, pairs = folded_towel()
+    scene, mesh, start, pairs = folded_towel("newton")  # the patch below replaces Newton's class
     import newton.solvers as solvers
 
     vbd = solvers.SolverVBD

@@ -8,7 +8,7 @@ set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
 REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-mkdir -p $HOME/wp && cp .gpu/t6/* $HOME/wp/ && cd $HOME/wp || exit 1
+mkdir -p $HOME/wp && cp .gpu/t6/*.whl .gpu/t6/*.tgz $HOME/wp/ && cd $HOME/wp || exit 1
 ls | tee -a $L
 cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
 python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L

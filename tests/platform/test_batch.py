@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -168,3 +171,66 @@ def test_force_solve_on_a_view_reads_what_a_single_world_reads():
     assert batched.forces_N["active"][0] > 0.1  # it is under tension
     assert sorted(batch.view(1).anchors.groups) == ["active", "passive"]
     assert not batch.view(0).anchors.groups
+
+
+def _gated_scene():
+    scene = _scene()
+    return dataclasses.replace(
+        scene, solver=dataclasses.replace(scene.solver, self_contact_gated=True)
+    )
+
+
+def _folded_start(mesh, scene):
+    from clothlab.cloth.folding import fold_over_line
+
+    flat = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)]
+    gap = 2.0 * scene.resolved_material.thickness_m
+    folded = fold_over_line(flat, np.zeros(2), np.array([1.0, 0.0]), gap)
+    folded[:, 2] += scene.table.height_m + 0.005
+    return folded
+
+
+def test_a_cpu_batch_gates_self_contact_by_its_worlds():
+    """Flat copies step without self-contact, as their own gated worlds do; one folded world
+    turns it on for the whole batch, which then steps as an ungated batch."""
+    scene = _gated_scene()
+    mesh = cloth_mesh(scene)
+    flat, folded = _starts(mesh, scene)[0], _folded_start(mesh, scene)
+    both_flat = ClothBatch(scene, mesh, np.stack([flat, flat]))
+    single = ClothWorld(scene, mesh, flat)
+    for w in (both_flat, single):
+        w.step_frames(10)
+    assert not both_flat.self_contact_active and both_flat._gate.open == [False, False]
+    assert not single.self_contact_active
+    n = mesh.vertex_count
+    for k in (0, 1):
+        got = both_flat.positions()[k * n : (k + 1) * n]
+        assert np.abs(got - single.positions()).max() < SAME_PHYSICS_TOL_M
+    gated = ClothBatch(scene, mesh, np.stack([flat, folded]))
+    ungated = ClothBatch(_scene(), mesh, np.stack([flat, folded]))
+    for w in (gated, ungated):
+        w.step_frames(10)
+    assert gated.self_contact_active and gated._gate.open == [False, True]
+    np.testing.assert_array_equal(gated.positions(), ungated.positions())
+
+
+def test_a_gated_batch_captures_both_frames_before_the_workers_start(monkeypatch):
+    import threading
+
+    scene = _gated_scene()
+    mesh = cloth_mesh(scene)
+    batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
+    captured_in, real = [], ClothBatch._capture
+
+    def spy(self):
+        captured_in.append(threading.current_thread())
+        return real(self)
+
+    monkeypatch.setattr(ClothBatch, "_capture", spy)
+    run_lockstep(batch, [_rest, _rest])
+    assert captured_in == [threading.current_thread()] * 2
+
+
+def test_a_cuda_batch_is_not_gated():
+    scene = dataclasses.replace(_gated_scene(), device="cuda")
+    assert not ClothBatch._gated_ok(SimpleNamespace(cfg=scene))

@@ -128,3 +128,18 @@ def test_the_gate_lifts_vbd_self_contacts_speed_cap_off_a_falling_towel():
     assert free > 2.0 * cap
     gated, _ = fall(SolverCfg(self_contact=True, self_contact_gated=True))
     assert gated == pytest.approx(free, rel=1e-3)
+
+
+def test_a_batch_gate_opens_for_the_world_that_needs_it():
+    from clothlab.platform.contact_gate import WorldsGate
+
+    mesh = rectangle_mesh(0.5, 0.3, 12)
+    gate = WorldsGate(ContactGate.for_mesh(mesh, 0.006, hold_frames=2), worlds=2)
+    flat, folded = np.c_[mesh.rest_uv, np.zeros(mesh.vertex_count)], _folded(mesh, 0.0, 0.004)
+    assert not gate.update(np.concatenate([flat, flat]))  # the copies overlap: not near
+    assert gate.update(np.concatenate([flat, folded]))
+    assert gate.open == [False, True] and gate.near_pairs > 0
+    held = [gate.update(np.concatenate([flat, flat])) for _ in range(3)]
+    assert held == [True, True, False]  # world 1's own hold, not world 0's
+    with pytest.raises(ConfigError):
+        WorldsGate(ContactGate.for_mesh(mesh, 0.006, hold_frames=2), worlds=0)

@@ -89,8 +89,22 @@ class ClothBatch(ClothWorld):
         return model
 
     def _gated_ok(self) -> bool:
-        """Never: the worlds' cloths overlap in space, so a gate would see them near."""
-        return False
+        """On the CPU: a gate per world (:class:`~clothlab.platform.contact_gate.WorldsGate`).
+
+        Each world's gate builds a k-d tree of its cloth on the host every frame (0.2–0.4 ms for
+        the coarse towel). On the CPU that is a small part of a frame; for hundreds of worlds on
+        a GPU it would cost more than the frame, so a CUDA batch steps with self-contact always.
+        """
+        return not str(self.cfg.device).startswith("cuda")
+
+    def _build_gate(self):
+        """The world's gate, one per world of the batch, and the solver without self-contact."""
+        gate, free = super()._build_gate()
+        if gate is None:
+            return None, None
+        from clothlab.platform.contact_gate import WorldsGate
+
+        return WorldsGate(gate, self.world_count), free
 
     # --- whole-batch reading ----------------------------------------------------------------
     @property
@@ -361,8 +375,10 @@ def run_lockstep(batch: ClothBatch, drivers: Sequence) -> list:
     Returns:
         Each driver's return value, or the exception it raised, by world.
     """
-    if batch.cfg.solver.graph_capture:
-        batch.graph()  # captured here, in the thread that built the batch, not in a worker
+    if batch.cfg.solver.graph_capture:  # captured here, in the thread that built the batch
+        batch.graph()
+        if batch._gate is not None:
+            batch.graph(False)  # the frame without self-contact, for when every gate is closed
     views = batch.views()[: len(drivers)]
     lock = Lockstep(batch, range(len(drivers)))
     lock.attach(views)

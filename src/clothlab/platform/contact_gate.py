@@ -99,3 +99,36 @@ class ContactGate:
         held = self._open_for > 0
         self._open_for = max(self._open_for - 1, 0)
         return held
+
+
+class WorldsGate:
+    """The gate of a batch: one :class:`ContactGate` per world, open while any world's is.
+
+    A batch has one solver for all its worlds, so it steps with self-contact whenever one world
+    needs it; a world whose own gate is closed then gets self-contact it could do without (the
+    always-on stepping, no worse). Each world's gate sees only that world's vertices: the
+    worlds' cloths overlap in space, and one gate over all of them would see them near.
+
+    Args:
+        gate: The gate of one world's cloth (its reach set is shared by all the copies).
+        worlds: Number of worlds; the positions :meth:`update` gets are ``worlds`` blocks of
+            ``gate``'s vertex count.
+    """
+
+    def __init__(self, gate: ContactGate, worlds: int):
+        import copy
+
+        if worlds < 1:
+            raise ConfigError(f"a batch gate needs at least one world, got {worlds}")
+        self.gates = [copy.copy(gate) for _ in range(worlds)]
+        self.near_pairs = 0
+        """Near pairs found by the last :meth:`update`, over all worlds."""
+        self.open = [False] * worlds
+        """Each world's own gate after the last :meth:`update`."""
+
+    def update(self, positions: np.ndarray) -> bool:
+        """Is self-contact needed in any world for the next frame? ``positions``: ``(W·N, 3)``."""
+        per_world = np.asarray(positions).reshape(len(self.gates), -1, 3)
+        self.open = [gate.update(p) for gate, p in zip(self.gates, per_world, strict=True)]
+        self.near_pairs = sum(gate.near_pairs for gate in self.gates)
+        return any(self.open)

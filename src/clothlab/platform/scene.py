@@ -17,6 +17,10 @@ from clothlab.validate import require_range
 DEVICES = ("cpu", "cuda")
 
 
+SELF_CONTACT_TRUNCATIONS = ("once-per-pair", "newton")
+"""``SolverCfg.self_contact_truncation``'s names (see :mod:`clothlab.platform.truncation`)."""
+
+
 @dataclass(frozen=True)
 class SolverCfg:
     """Newton VBD solver settings that are not part of the resolution preset."""
@@ -26,8 +30,9 @@ class SolverCfg:
     self_contact_gated: bool = False
     """With ``self_contact``: step without it in frames where no two parts of the cloth are near
     each other (:mod:`clothlab.platform.contact_gate`), with it in the others and
-    ``self_contact_hold_s`` after. About 2× cheaper a frame for a single layer on the CPU;
-    ignored by batched worlds, whose copies overlap in space."""
+    ``self_contact_hold_s`` after. About 2× cheaper a frame for a single layer on the CPU.
+    A CPU batch gates by its worlds (on while any world's gate is open); a CUDA batch does
+    not gate."""
     self_contact_hold_s: float = 0.1
     """The gate stays open this long after the last near pair [s]."""
     self_contact_buffer_vertex: int = 64
@@ -43,8 +48,17 @@ class SolverCfg:
     (a hanging towel stops swinging within seconds); 0 turns it off."""
     graph_capture: bool = True
     """Replay each frame as a captured graph (CPU and CUDA; 1.2–2× faster on the CPU)."""
+    self_contact_truncation: str = "once-per-pair"
+    """VBD's penetration-free truncation with self-contact: ``"once-per-pair"`` builds each
+    edge-edge pair's division plane once (:mod:`clothlab.platform.truncation`; a folded towel's
+    frame −20 % on the CPU), ``"newton"`` twice, as Newton's own kernel does."""
 
     def __post_init__(self) -> None:
+        if self.self_contact_truncation not in SELF_CONTACT_TRUNCATIONS:
+            raise ConfigError(
+                f"unknown self-contact truncation {self.self_contact_truncation!r}; choose one "
+                f"of {', '.join(SELF_CONTACT_TRUNCATIONS)}"
+            )
         require_range("self-contact vertex buffer", self.self_contact_buffer_vertex, 8, 1024)
         require_range("self-contact edge buffer", self.self_contact_buffer_edge, 8, 2048)
         require_range("contact stiffness", self.contact_stiffness_n_m, 1.0, 1.0e8, "N/m")

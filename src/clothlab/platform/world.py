@@ -241,6 +241,9 @@ class ClothWorld:
                 particle_vertex_contact_buffer_size=s.self_contact_buffer_vertex,
                 particle_edge_contact_buffer_size=s.self_contact_buffer_edge,
             )
+            from clothlab.platform.truncation import solver_class
+
+            return solver_class(s.self_contact_truncation)(self.model, **kwargs)
         return self._newton.solvers.SolverVBD(self.model, **kwargs)
 
     def _build_gate(self):
