@@ -77,12 +77,16 @@ def test_a_failing_driver_does_not_stall_the_others():
     assert isinstance(results[1], np.ndarray) and batch.frame == 6
 
 
-def test_the_frame_graph_is_captured_in_the_calling_thread_before_the_workers_start(monkeypatch):
+@pytest.mark.parametrize("gated", [False, True])
+def test_the_frame_graph_is_captured_in_the_calling_thread_before_the_workers_start(
+    monkeypatch, gated
+):
     """CUDA stream capture belongs to the capturing thread: on an H200 a capture made in a
-    lockstep worker failed ("unknown stream"). run_lockstep captures before it starts them."""
+    lockstep worker failed ("unknown stream"). run_lockstep captures before it starts them,
+    both frames (with and without self-contact) of a gated batch."""
     import threading
 
-    scene = _scene()
+    scene = _gated_scene() if gated else _scene()
     mesh = cloth_mesh(scene)
     batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
     captured_in, real = [], ClothBatch._capture
@@ -93,7 +97,7 @@ def test_the_frame_graph_is_captured_in_the_calling_thread_before_the_workers_st
 
     monkeypatch.setattr(ClothBatch, "_capture", spy)
     run_lockstep(batch, [_rest, _rest])
-    assert captured_in == [threading.current_thread()]
+    assert captured_in == [threading.current_thread()] * (2 if gated else 1)
     assert batch.device == batch.cfg.device == "cpu"  # resolved where built ("cuda" → "cuda:0")
 
 
@@ -212,23 +216,6 @@ def test_a_cpu_batch_gates_self_contact_by_its_worlds():
         w.step_frames(10)
     assert gated.self_contact_active and gated._gate.open == [False, True]
     np.testing.assert_array_equal(gated.positions(), ungated.positions())
-
-
-def test_a_gated_batch_captures_both_frames_before_the_workers_start(monkeypatch):
-    import threading
-
-    scene = _gated_scene()
-    mesh = cloth_mesh(scene)
-    batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
-    captured_in, real = [], ClothBatch._capture
-
-    def spy(self):
-        captured_in.append(threading.current_thread())
-        return real(self)
-
-    monkeypatch.setattr(ClothBatch, "_capture", spy)
-    run_lockstep(batch, [_rest, _rest])
-    assert captured_in == [threading.current_thread()] * 2
 
 
 def test_a_cuda_batch_is_not_gated():
