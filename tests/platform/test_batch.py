@@ -89,15 +89,17 @@ def test_the_frame_graph_is_captured_in_the_calling_thread_before_the_workers_st
     scene = _gated_scene() if gated else _scene()
     mesh = cloth_mesh(scene)
     batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
-    captured_in, real = [], ClothBatch._capture
+    captured_in, free, real = [], [], ClothBatch._capture
 
     def spy(self):
         captured_in.append(threading.current_thread())
+        free.append(self._active is self._solver_free)
         return real(self)
 
     monkeypatch.setattr(ClothBatch, "_capture", spy)
     run_lockstep(batch, [_rest, _rest])
     assert captured_in == [threading.current_thread()] * (2 if gated else 1)
+    assert free == ([False, True] if gated else [False])  # each graph steps its own solver
     assert batch.device == batch.cfg.device == "cpu"  # resolved where built ("cuda" → "cuda:0")
 
 

@@ -181,3 +181,14 @@ def test_an_unknown_truncation_is_refused():
     with pytest.raises(ConfigError, match="newton"):
         solver_class("twice")
     assert dataclasses.replace(SolverCfg(), self_contact_truncation="newton")
+
+
+def test_the_solver_flags_the_mirrored_records_at_each_detection(folded):
+    """The flags the solver's truncations read: one record of every mirrored pair."""
+    info = folded.solver.trimesh_collision_info
+    off, cnt = info.edge_colliding_edges_offsets.numpy(), info.edge_colliding_edges_count.numpy()
+    stored = [off[e] + k for e in range(len(cnt)) for k in range(cnt[e])]
+    flags = folded.solver._built_there.numpy()
+    assert len(stored) > 100
+    assert flags[stored].sum() == len(stored) // 2  # every record has its mirror (test above)
+    # (slots past a list's count keep an older detection's flags; nothing reads them)

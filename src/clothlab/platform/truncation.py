@@ -18,8 +18,12 @@ Newton walks them.
 
 Each plane is a certified separator on its own, so truncating against one of the two keeps the
 penetration-free guarantee. The two builds of one pair are the same plane in exact arithmetic
-but not always in float32 (the separator search starts from the other edge), so a vertex's
-truncation factor, the smaller of the two before, may now differ in its last bits.
+but not always in float32: the separator search starts from the other edge and may settle on
+another candidate axis, so a vertex's truncation factor (the smaller of the two before) may
+differ, by up to 6e-4 measured. Where one side's build finds no strict separator and the
+other does (a pair within float precision of touching), Newton's kernel truncated against the
+valid one and this kernel may skip the pair, leaving it to the contact forces, as Newton does
+when neither side finds one.
 ``tests/platform/test_truncation.py`` checks that the folded towel ends where Newton's own
 kernel takes it, within a stated tolerance.
 

@@ -441,7 +441,13 @@ class ClothWorld:
         the capturing thread.
         """
         if self_contact not in self._graphs:
-            self._graphs[self_contact] = self._capture()
+            active = self._active  # the capture records the solver it steps with
+            if self._gate is not None:
+                self._active = self.solver if self_contact else self._solver_free
+            try:
+                self._graphs[self_contact] = self._capture()
+            finally:
+                self._active = active
         return self._graphs[self_contact]
 
     def _capture(self):
