@@ -3,7 +3,7 @@
 Scenarios (each at every chosen resolution preset, in a fresh process so its peak memory is its
 own):
 
-- ``towel``            the big towel alone on the table (the trials' solver: self-contact on);
+- ``towel``            the big towel alone on the table (self-contact always on; trials gate it);
 - ``towel-panda``      the same with the towel-folding Panda pair in the model;
 - ``tablecloth-tiago`` the tablecloth with the spreading TIAGo pair;
 - ``tshirt-head``      the T-shirt with the Task 3 head (small), no robots;
