@@ -67,7 +67,7 @@ def _memory(device: str) -> dict:
     return out
 
 
-def _scene(name: str, preset: str, device: str):
+def _scene(name: str, preset: str, device: str, gated: bool = False):
     from dataclasses import replace
 
     from clothlab.cloth.objects import get_object
@@ -83,7 +83,8 @@ def _scene(name: str, preset: str, device: str):
         cfg = SimpleNamespace(object_name=obj, tshirt_measures=None, head="sh", preset=preset)
         return replace(trial_scene(cfg, None), device=device)
     return SceneCfg(cloth=get_object(obj), resolution=get_resolution(preset), team=team,
-                    solver=SolverCfg(self_contact=True), device=device)  # fmt: skip
+                    solver=SolverCfg(self_contact=True, self_contact_gated=gated),
+                    device=device)  # fmt: skip
 
 
 def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
@@ -117,7 +118,9 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
     }  # fmt: skip
 
 
-def batch_scenario(name: str, preset: str, device: str, worlds: int, seconds: float) -> dict:
+def batch_scenario(
+    name: str, preset: str, device: str, worlds: int, seconds: float, gated: bool = False
+) -> dict:
     """Frames of ``worlds`` big towels (with the Panda pair for ``towel-panda-batch``) as worlds
     of one model (:class:`ClothBatch`), held still."""
     import numpy as np
@@ -126,7 +129,7 @@ def batch_scenario(name: str, preset: str, device: str, worlds: int, seconds: fl
     from clothlab.cloth.start import StartCfg, flat_on_table
     from clothlab.platform.batch import ClothBatch
 
-    scene = _scene("towel-panda" if name == "towel-panda-batch" else "towel", preset, device)
+    scene = _scene("towel-panda" if name == "towel-panda-batch" else "towel", preset, device, gated)
     mesh = cloth_mesh(scene)
     starts = [flat_on_table(mesh, scene.table, np.random.default_rng(i), StartCfg())
               for i in range(worlds)]  # fmt: skip
@@ -137,6 +140,7 @@ def batch_scenario(name: str, preset: str, device: str, worlds: int, seconds: fl
     setup = time.perf_counter() - t0
     row = _timed_frames(batch, seconds)
     return {"scenario": name, "preset": preset, "device": device, "worlds": worlds,
+            "gated": gated, "self_contact_active": batch.self_contact_active,
             "particles": batch.particle_count, "setup_s": setup, **row,
             **_memory(device)}  # fmt: skip
 
@@ -304,7 +308,8 @@ def run(args, out: Path) -> dict:
         if name in CLOTH_SCENARIOS:
             jobs += [(name, cloth_scenario, (name, p, args.device, args.seconds)) for p in presets]
         elif name in BATCH_SCENARIOS:
-            jobs += [(name, batch_scenario, (name, presets[0], args.device, n, args.seconds))
+            jobs += [(name, batch_scenario,
+                      (name, presets[0], args.device, n, args.seconds, args.gated))
                      for n in _batch_sizes(args)]  # fmt: skip
         elif name == "textile-strip":
             jobs += [(name, textile_scenario, (p, args.device, args.textile_class))
@@ -379,6 +384,8 @@ def main() -> None:
     ap.add_argument("--trial-batch", type=int, default=4, help="trials of trial-batch (4)")
     ap.add_argument("--no-robots", action="store_true", help="skip what needs the robot packages")
     ap.add_argument("--quick", action="store_true", help="a shorter ceiling (smoke test)")
+    ap.add_argument("--gated", action="store_true",
+                    help="batched rows gate self-contact by world, as trials do")  # fmt: skip
     ap.add_argument("--out", type=Path, help="results file (default under benchmarks/results/)")
     args = ap.parse_args()
     name = f"harness-{args.device.replace(':', '')}-{socket.gethostname()}.json"

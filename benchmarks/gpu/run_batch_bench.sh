@@ -3,6 +3,7 @@
 # earlier calls (prepare_trials.sh; the last part, .gpu/t6, travels with this call), then
 #   1. the batched harness rows at each preset in PRESETS (default "default coarse") and the
 #      world counts in WORLDS (default "16,64,256,1024"), the bare-VBD ceilings in the same run;
+#      (SCEN: the scenarios; HARGS: more harness arguments, e.g. --gated);
 #   2. the batched frame kernel by kernel (folded_frame_kernels.py) for each K in KERNELS
 #      (default "flat:256 folded:256": the towel lying flat or folded, 256 worlds, coarse).
 # Results: $OUT/harness-cuda-<preset>.json, $OUT/kernels-<K>.json, $OUT/log.txt.
@@ -19,12 +20,12 @@ cd $REPO; export PYTHONPATH=$REPO/src:$REPO/benchmarks
 log "installed"; nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a $L
 for p in ${PRESETS:-default coarse}; do
   log "harness $p: start"
-  timeout ${LIM:-240} python3 benchmarks/harness.py --device cuda --scenarios towel-batch,towel-panda-batch \
-    --presets $p --worlds ${WORLDS:-16,64,256,1024} --seconds 3 --out $OUT/harness-cuda-$p.json 2>&1 \
+  timeout ${LIM:-240} python3 benchmarks/harness.py --device cuda --scenarios ${SCEN:-towel-batch,towel-panda-batch} \
+    --presets $p --worlds ${WORLDS:-16,64,256,1024} --seconds 3 ${HARGS:-} --out $OUT/harness-cuda-$p.json 2>&1 \
     | grep -v "^Warp" | tail -14 | tee -a $L
   log "harness $p: exit ${PIPESTATUS[0]}"
 done
-for k in ${KERNELS:-flat:256 folded:256}; do
+for k in ${KERNELS-flat:256 folded:256}; do
   start=${k%%:*}; w=${k##*:}; flag=""; [ "$start" = flat ] && flag="--flat"
   log "kernels $k: start"
   timeout ${KLIM:-120} python3 benchmarks/folded_frame_kernels.py --device cuda --worlds $w $flag \

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -220,6 +219,26 @@ def test_a_cpu_batch_gates_self_contact_by_its_worlds():
     np.testing.assert_array_equal(gated.positions(), ungated.positions())
 
 
-def test_a_cuda_batch_is_not_gated():
-    scene = dataclasses.replace(_gated_scene(), device="cuda")
-    assert not ClothBatch._gated_ok(SimpleNamespace(cfg=scene))
+def test_a_gpu_batch_counts_its_gates_on_the_card():
+    from clothlab.platform.batch import batch_gate_class
+    from clothlab.platform.contact_gate import WorldsGate
+    from clothlab.platform.grid_gate import GridWorldsGate
+
+    assert batch_gate_class("cuda:0") is GridWorldsGate
+    assert batch_gate_class("cpu") is WorldsGate
+
+
+def test_a_batch_with_the_device_gate_gates_as_with_the_k_d_trees(monkeypatch):
+    """The GPU's gate, run here on the CPU device, through the batch's own frame step."""
+    from clothlab.platform import batch as batch_module
+    from clothlab.platform.grid_gate import GridWorldsGate
+
+    monkeypatch.setattr(batch_module, "batch_gate_class", lambda device: GridWorldsGate)
+    scene = _gated_scene()
+    mesh = cloth_mesh(scene)
+    flat, folded = _starts(mesh, scene)[0], _folded_start(mesh, scene)
+    for starts, want in (([flat, flat], [False, False]), ([flat, folded], [False, True])):
+        batch = ClothBatch(scene, mesh, np.stack(starts))
+        assert isinstance(batch._gate, GridWorldsGate)
+        batch.step_frames(3)
+        assert batch._gate.open == want and batch.self_contact_active == any(want)

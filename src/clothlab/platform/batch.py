@@ -89,22 +89,24 @@ class ClothBatch(ClothWorld):
         return model
 
     def _gated_ok(self) -> bool:
-        """On the CPU: a gate per world (:class:`~clothlab.platform.contact_gate.WorldsGate`).
-
-        Each world's gate builds a k-d tree of its cloth on the host every frame (0.2–0.4 ms for
-        the coarse towel). On the CPU that is a small part of a frame; for hundreds of worlds on
-        a GPU it would cost more than the frame, so a CUDA batch steps with self-contact always.
-        """
-        return not str(self.cfg.device).startswith("cuda")
+        """Always: with a gate per world (see :meth:`_build_gate`)."""
+        return True
 
     def _build_gate(self):
-        """The world's gate, one per world of the batch, and the solver without self-contact."""
+        """A gate per world of the batch, and the solver without self-contact.
+
+        On the CPU, :class:`~clothlab.platform.contact_gate.WorldsGate` (a k-d tree of each
+        world's cloth on the host, 0.2–0.4 ms a world for the coarse towel); on a GPU,
+        :class:`~clothlab.platform.grid_gate.GridWorldsGate` (one hash-grid kernel over all
+        worlds on the card), where hundreds of k-d trees would cost more than the step.
+        """
         gate, free = super()._build_gate()
         if gate is None:
             return None, None
-        from clothlab.platform.contact_gate import WorldsGate
-
-        return WorldsGate(gate, self.world_count), free
+        kind = batch_gate_class(self.device)
+        on_device = getattr(kind, "on_device", False)
+        args = (gate, self.world_count, self.device) if on_device else (gate, self.world_count)
+        return kind(*args), free
 
     # --- whole-batch reading ----------------------------------------------------------------
     @property
@@ -144,6 +146,17 @@ class ClothBatch(ClothWorld):
     def views(self) -> list[WorldView]:
         """A view of every world."""
         return [WorldView(self, i) for i in range(self.world_count)]
+
+
+def batch_gate_class(device: str):
+    """The per-world gate a batch on ``device`` uses (see :meth:`ClothBatch._build_gate`)."""
+    if str(device).startswith("cuda"):
+        from clothlab.platform.grid_gate import GridWorldsGate
+
+        return GridWorldsGate
+    from clothlab.platform.contact_gate import WorldsGate
+
+    return WorldsGate
 
 
 def _shifted(m, dq: int, db: int):

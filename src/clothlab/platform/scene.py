@@ -31,8 +31,7 @@ class SolverCfg:
     """With ``self_contact``: step without it in frames where no two parts of the cloth are near
     each other (:mod:`clothlab.platform.contact_gate`), with it in the others and
     ``self_contact_hold_s`` after. About 2× cheaper a frame for a single layer on the CPU.
-    A CPU batch gates by its worlds (on while any world's gate is open); a CUDA batch does
-    not gate."""
+    A batch gates by its worlds: on while any world's gate is open."""
     self_contact_hold_s: float = 0.1
     """The gate stays open this long after the last near pair [s]."""
     self_contact_buffer_vertex: int = 64

@@ -414,7 +414,8 @@ class ClothWorld:
         self.anchors.upload()
         contact = True
         if self._gate is not None:
-            contact = self._gate.update(self.state_0.particle_q.numpy())
+            q = self.state_0.particle_q  # a gate on the device reads it there
+            contact = self._gate.update(q if getattr(self._gate, "on_device", False) else q.numpy())
             self._active = self.solver if contact else self._solver_free
         if self.cfg.solver.graph_capture:
             self._wp.capture_launch(self.graph(contact))
