@@ -67,3 +67,10 @@ def test_each_world_holds_its_own_gate(gate):
     assert held == [True, True, False]
     with pytest.raises(ConfigError):
         _grid(g, 0)
+
+
+def test_a_pair_at_exactly_the_distance_counts_as_in_the_k_d_tree():
+    g = ContactGate(np.array([[0, 1], [2, 3]]), 4, distance_m=0.25, hops=1, hold_frames=0)
+    p = np.array([[0.0, 0, 0], [10.0, 0, 0], [0.25, 0, 0], [20.0, 0, 0]])  # 0–2: 0.25 m apart
+    assert g.near(p) == 1
+    assert list(_grid(g, 1).count(_device(p))) == [1]

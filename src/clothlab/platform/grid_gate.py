@@ -93,7 +93,7 @@ class GridWorldsGate:
             np.repeat(np.arange(worlds, dtype=np.int32), n), dtype=wp.int32, device=device
         )
         self._near = wp.zeros(worlds, dtype=wp.int32, device=device)
-        self._grid = wp.HashGrid(128, 128, 128, device=device)
+        self._grid = wp.HashGrid(64, 64, 64, device=device)  # cells wrap every 64: ~5 m here
         self._open_for = np.zeros(worlds, dtype=np.int64)
         self.near_pairs = 0
         """Near pairs found by the last :meth:`update`, over all worlds."""
