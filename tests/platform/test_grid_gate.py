@@ -50,7 +50,7 @@ def test_the_device_count_is_the_k_d_tree_count_of_each_world(gate):
         _crumpled(mesh, 0),
         _crumpled(mesh, 1),
     ]
-    got = _grid(g, len(worlds)).count(_device(np.concatenate(worlds)))
+    got = _grid(g, len(worlds)).counts(_device(np.concatenate(worlds)))
     want = [g.near(w) for w in worlds]
     assert want[0] == 0 and min(want[1:]) > 50  # the cases differ
     np.testing.assert_array_equal(got, want)  # the copies overlap in space: each its own
@@ -73,4 +73,4 @@ def test_a_pair_at_exactly_the_distance_counts_as_in_the_k_d_tree():
     g = ContactGate(np.array([[0, 1], [2, 3]]), 4, distance_m=0.25, hops=1, hold_frames=0)
     p = np.array([[0.0, 0, 0], [10.0, 0, 0], [0.25, 0, 0], [20.0, 0, 0]])  # 0–2: 0.25 m apart
     assert g.near(p) == 1
-    assert list(_grid(g, 1).count(_device(p))) == [1]
+    assert list(_grid(g, 1).counts(_device(p))) == [1]

@@ -88,10 +88,6 @@ class ClothBatch(ClothWorld):
         self.robots = self.world_robots[0]
         return model
 
-    def _gated_ok(self) -> bool:
-        """Always: with a gate per world (see :meth:`_build_gate`)."""
-        return True
-
     def _build_gate(self):
         """A gate per world of the batch, and the solver without self-contact.
 
@@ -104,9 +100,8 @@ class ClothBatch(ClothWorld):
         if gate is None:
             return None, None
         kind = batch_gate_class(self.device)
-        on_device = getattr(kind, "on_device", False)
-        args = (gate, self.world_count, self.device) if on_device else (gate, self.world_count)
-        return kind(*args), free
+        args = (self.device,) if kind.on_device else ()
+        return kind(gate, self.world_count, *args), free
 
     # --- whole-batch reading ----------------------------------------------------------------
     @property

@@ -90,10 +90,31 @@ class ContactGate:
         at[at == len(self._reach_keys)] = 0
         return int((self._reach_keys[at] != keys).sum())
 
+    on_device = False
+    """:meth:`update` takes a host copy of the positions."""
+
+    @property
+    def vertex_count(self) -> int:
+        """Vertices of the cloth the gate is for."""
+        return self._n
+
+    def reach_table(self) -> tuple[np.ndarray, np.ndarray]:
+        """The reach set as rows ``(offsets, cols)``.
+
+        ``cols[offsets[i]:offsets[i + 1]]`` are the ``j > i`` (sorted) at most ``hops`` edges
+        from ``i``; ``offsets`` has ``N + 1`` entries.
+        """
+        rows, cols = self._reach_keys // self._n, self._reach_keys % self._n
+        return np.searchsorted(rows, np.arange(self._n + 1)), cols
+
     def update(self, positions: np.ndarray) -> bool:
         """Is self-contact needed for the next frame, the cloth being at ``positions``?"""
-        self.near_pairs = self.near(positions)
-        if self.near_pairs:
+        return self.hold(self.near(positions))
+
+    def hold(self, near_pairs: int) -> bool:
+        """The gate after a frame with ``near_pairs`` near pairs: open, held open or closed."""
+        self.near_pairs = near_pairs
+        if near_pairs:
             self._open_for = self.hold_frames
             return True
         held = self._open_for > 0
@@ -115,6 +136,9 @@ class WorldsGate:
             ``gate``'s vertex count.
     """
 
+    on_device = False
+    """:meth:`update` takes a host copy of the positions."""
+
     def __init__(self, gate: ContactGate, worlds: int):
         import copy
 
@@ -126,9 +150,14 @@ class WorldsGate:
         self.open = [False] * worlds
         """Each world's own gate after the last :meth:`update`."""
 
-    def update(self, positions: np.ndarray) -> bool:
-        """Is self-contact needed in any world for the next frame? ``positions``: ``(W·N, 3)``."""
+    def counts(self, positions) -> list[int]:
+        """Per world, the near pairs of ``positions`` (``(W·N, 3)``), a k-d tree each."""
         per_world = np.asarray(positions).reshape(len(self.gates), -1, 3)
-        self.open = [gate.update(p) for gate, p in zip(self.gates, per_world, strict=True)]
-        self.near_pairs = sum(gate.near_pairs for gate in self.gates)
+        return [gate.near(p) for gate, p in zip(self.gates, per_world, strict=True)]
+
+    def update(self, positions) -> bool:
+        """Is self-contact needed in any world for the next frame?"""
+        counts = [int(c) for c in self.counts(positions)]
+        self.open = [gate.hold(c) for gate, c in zip(self.gates, counts, strict=True)]
+        self.near_pairs = sum(counts)
         return any(self.open)

@@ -7,7 +7,7 @@ worlds' vertices on the cloth's own device: a hash grid grouped by world (the wo
 space; a grouped query visits only its own world's points), and for each vertex the others of
 its world within the gate distance that are more than the gate's ``hops`` apart on the mesh
 (looked up, per vertex, in the gate's sorted reach set). Only the per-world pair counts come
-back to the host, where each world's hold is kept as :class:`ContactGate` keeps it.
+back to the host, where each world's hold is kept by its own :class:`ContactGate`.
 
 Counted pairs are those of :meth:`ContactGate.near` (within the distance, ``<=``, and not
 within ``hops``), in float32 instead of float64: a pair within rounding of the distance may be
@@ -19,8 +19,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from clothlab.errors import ConfigError
-from clothlab.platform.contact_gate import ContactGate
+from clothlab.platform.contact_gate import ContactGate, WorldsGate
 
 
 @wp.func
@@ -64,8 +63,8 @@ def count_near_far_pairs(
         wp.atomic_add(near, world, count)
 
 
-class GridWorldsGate:
-    """One gate per world of a batch, counted on the device (see the module docstring).
+class GridWorldsGate(WorldsGate):
+    """:class:`WorldsGate` with the near pairs counted on the device (see the module docstring).
 
     Args:
         gate: The gate of one world's cloth (distance, hops, hold and reach set are taken
@@ -78,29 +77,19 @@ class GridWorldsGate:
     """:meth:`update` takes the device array of positions, not a host copy."""
 
     def __init__(self, gate: ContactGate, worlds: int, device):
-        if worlds < 1:
-            raise ConfigError(f"a batch gate needs at least one world, got {worlds}")
-        n = gate._n
-        keys = gate._reach_keys
-        rows, cols = keys // n, keys % n  # i < j, sorted by i then j
-        offsets = np.searchsorted(rows, np.arange(n + 1)).astype(np.int32)
-        self.worlds, self.n, self.distance_m = worlds, n, gate.distance_m
-        self.hold_frames = gate.hold_frames
+        super().__init__(gate, worlds)
+        offsets, cols = gate.reach_table()
+        self.worlds, self.n, self.distance_m = worlds, gate.vertex_count, gate.distance_m
         self._device = device
-        self._offsets = wp.array(offsets, dtype=wp.int32, device=device)
+        self._offsets = wp.array(offsets.astype(np.int32), dtype=wp.int32, device=device)
         self._cols = wp.array(cols.astype(np.int32), dtype=wp.int32, device=device)
         self._groups = wp.array(
-            np.repeat(np.arange(worlds, dtype=np.int32), n), dtype=wp.int32, device=device
+            np.repeat(np.arange(worlds, dtype=np.int32), self.n), dtype=wp.int32, device=device
         )
         self._near = wp.zeros(worlds, dtype=wp.int32, device=device)
         self._grid = wp.HashGrid(64, 64, 64, device=device)  # cells wrap every 64: ~5 m here
-        self._open_for = np.zeros(worlds, dtype=np.int64)
-        self.near_pairs = 0
-        """Near pairs found by the last :meth:`update`, over all worlds."""
-        self.open = [False] * worlds
-        """Each world's own gate after the last :meth:`update`."""
 
-    def count(self, positions) -> np.ndarray:
+    def counts(self, positions) -> np.ndarray:
         """Per world, the near pairs of ``positions`` (a ``(W·N,)`` vec3 device array)."""
         self._grid.build(positions, self.distance_m, groups=self._groups)
         self._near.zero_()
@@ -119,13 +108,3 @@ class GridWorldsGate:
             device=self._device,
         )
         return self._near.numpy()
-
-    def update(self, positions) -> bool:
-        """Is self-contact needed in any world for the next frame?"""
-        near = self.count(positions)
-        self.near_pairs = int(near.sum())
-        hit = near > 0
-        held = self._open_for > 0
-        self._open_for = np.where(hit, self.hold_frames, np.maximum(self._open_for - 1, 0))
-        self.open = [bool(o) for o in hit | held]
-        return any(self.open)

@@ -249,7 +249,7 @@ class ClothWorld:
     def _build_gate(self):
         """The self-contact gate and the solver without self-contact, if the scene gates it."""
         s = self.cfg.solver
-        if not (s.self_contact and s.self_contact_gated and self._gated_ok()):
+        if not (s.self_contact and s.self_contact_gated):
             return None, None
         from clothlab.platform.contact_gate import ContactGate
 
@@ -266,10 +266,6 @@ class ClothWorld:
     def _contact_gap_m(self) -> float:
         """Self-contact detection slack beyond the margin: half the thickness [m]."""
         return 0.5 * self.cfg.resolved_material.thickness_m
-
-    def _gated_ok(self) -> bool:
-        """Whether this world may gate self-contact (a batch of overlapping copies may not)."""
-        return True
 
     @property
     def self_contact_active(self) -> bool:
@@ -415,7 +411,7 @@ class ClothWorld:
         contact = True
         if self._gate is not None:
             q = self.state_0.particle_q  # a gate on the device reads it there
-            contact = self._gate.update(q if getattr(self._gate, "on_device", False) else q.numpy())
+            contact = self._gate.update(q if self._gate.on_device else q.numpy())
             self._active = self.solver if contact else self._solver_free
         if self.cfg.solver.graph_capture:
             self._wp.capture_launch(self.graph(contact))
