@@ -119,6 +119,30 @@ def test_view_indices_are_local_and_checked():
         ClothBatch(scene, mesh, starts[0])
 
 
+def test_the_batch_reads_the_device_once_a_frame_for_all_its_views(monkeypatch):
+    scene = _scene()
+    mesh = cloth_mesh(scene)
+    batch = ClothBatch(scene, mesh, np.stack(_starts(mesh, scene)))
+    reads = []
+    for name in ("positions", "velocities"):
+        real = getattr(ClothWorld, name)
+        monkeypatch.setattr(ClothWorld, name, lambda w, real=real, name=name: (
+            reads.append(name), real(w))[1])  # fmt: skip
+    views = batch.views()
+    for _ in range(3):  # every view reads twice a frame: one device read of each a frame
+        for v in views + views:
+            v.positions(), v.velocities()
+    assert reads == ["positions", "velocities"]
+    before = views[1].positions()
+    views[1].positions()[:] = 0.0  # a view's copy is its own
+    assert np.array_equal(views[1].positions(), before)
+    batch.step_frame()  # the cloths fall onto the table: a new read
+    moved = views[1].positions()
+    assert reads.count("positions") == 2
+    assert np.abs(moved - before).max() > 1e-6
+    assert np.array_equal(moved, ClothWorld.positions(batch)[mesh.vertex_count :])
+
+
 def test_robot_commands_reach_only_their_world():
     scene = _scene(team="panda-pair-wide")
     mesh = cloth_mesh(scene)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -35,10 +36,54 @@ def test_batched_trials_score_as_sequential_ones(tmp_path):
             assert fb["converged_fraction"] == pytest.approx(fa["converged_fraction"], abs=0.05)
 
 
+def _without_wall_times(result):
+    return {k: v for k, v in result.items() if "wall" not in k}
+
+
+@pytest.mark.slow
+def test_groups_in_worker_processes_score_as_groups_in_this_process(tmp_path):
+    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=4, preset="coarse")
+    here = run_subtask(cfg, tmp_path / "here", batch=2)
+    spread = run_subtask(dataclasses.replace(cfg, workers=2), tmp_path / "spread", batch=2)
+    assert spread.keys() == here.keys()
+    for a, b in zip(_results(tmp_path / "here", 4), _results(tmp_path / "spread", 4), strict=True):
+        assert _without_wall_times(a) == _without_wall_times(b)  # the same batches, bit for bit
+
+
+def _fake_group(cfg, out, group, device):
+    """Write a result for each trial but trial 3, which fails (as a trial's error is returned)."""
+    from clothlab.protocols.runner import trial_dir
+
+    results = []
+    for k in group:
+        if k == 3:
+            results.append(ConfigError("trial 3 fails"))
+            continue
+        trial_dir(out, k).mkdir(parents=True)
+        (trial_dir(out, k) / "notes.txt").write_text(f"trial {k} on {device}")
+        (trial_dir(out, k) / "result.json").write_text(json.dumps({"trial": k}))
+        results.append({"trial": k})
+    return results
+
+
+def test_groups_as_executor_jobs_put_every_finished_trial_in_place(tmp_path, monkeypatch):
+    from clothlab.platform.executors import LocalExecutor
+    from clothlab.protocols import batched
+
+    monkeypatch.setattr(batched, "_run_group", _fake_group)
+    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=5, preset="coarse")
+    done = []
+    with pytest.raises(ConfigError, match="trial 3 fails"):  # after every group ran
+        batched.run_batched(cfg, tmp_path, [1, 2, 3, 4, 5], 2, "cpu", done.append,
+                            pool=LocalExecutor(1))  # fmt: skip
+    assert sorted(done) == [1, 2, 4, 5]
+    trials = sorted(p.name for p in (tmp_path / "trials").iterdir())
+    assert trials == ["trial_01", "trial_02", "trial_04", "trial_05"]
+    assert (tmp_path / "trials/trial_04/notes.txt").read_text() == "trial 4 on cpu"
+    assert json.loads((tmp_path / "trials/trial_05/result.json").read_text()) == {"trial": 5}
+
+
 def test_batch_settings_are_checked_before_anything_is_written(tmp_path):
-    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=2, preset="coarse", workers=2)
-    with pytest.raises(ConfigError, match="one worker"):
-        run_subtask(cfg, tmp_path / "a", batch=2)
     with pytest.raises(ConfigError, match="batched trials"):
         run_subtask(RunCfg("towel", "pg2", "towel-small", "idle"), tmp_path / "b", device="cuda")
     with pytest.raises(ConfigError, match="batch"):

@@ -82,7 +82,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument(
         "--batch", type=int, default=1, metavar="N",
         help="run N trials at once as N worlds of one model, in lockstep (docs/performance.md); "
-        "with the local executor and one worker (default 1: one trial at a time)",
+        "with --workers W or Ray, W such groups run at once, one a process (default 1: one "
+        "trial at a time)",
     )  # fmt: skip
     run.add_argument(
         "--device",

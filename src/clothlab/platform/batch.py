@@ -60,7 +60,7 @@ class ClothBatch(ClothWorld):
         self.vertices_per_world = mesh.vertex_count
         cap = min(anchor_capacity, mesh.vertex_count) * self.world_count
         super().__init__(cfg, mesh, positions[0], anchor_capacity=cap)
-        self._positions_cache: tuple[int, np.ndarray] | None = None
+        self._frame_reads: dict[str, tuple[int, np.ndarray]] = {}
         self._twin: ClothWorld | None = None
         self._twin_lock = threading.Lock()
         self.lock = threading.RLock()
@@ -109,19 +109,33 @@ class ClothBatch(ClothWorld):
         """Cloth vertices of all worlds."""
         return self.vertices_per_world * self.world_count
 
+    def frame_read(self, name: str) -> np.ndarray:
+        """The whole batch's ``positions`` or ``velocities``, read from the device once a frame.
+
+        Every world's driver reads its own slice of it: one read a frame for the batch, not one
+        a world (which grows as the square of the worlds). Not to be modified (views copy).
+        """
+        with self.lock:
+            kept = self._frame_reads.get(name)
+            if kept is None or kept[0] != self.frame:
+                read = ClothWorld.positions if name == "positions" else ClothWorld.velocities
+                kept = self._frame_reads[name] = (self.frame, read(self))
+            return kept[1]
+
     def positions(self) -> np.ndarray:
         """``(worlds·N, 3)`` positions [m], read from the device once per frame (a copy)."""
-        with self.lock:
-            if self._positions_cache is None or self._positions_cache[0] != self.frame:
-                self._positions_cache = (self.frame, super().positions())
-            return self._positions_cache[1].copy()
+        return self.frame_read("positions").copy()
+
+    def velocities(self) -> np.ndarray:
+        """``(worlds·N, 3)`` velocities [m/s], read from the device once per frame (a copy)."""
+        return self.frame_read("velocities").copy()
 
     def step_frame(self) -> None:
         """Advance every world by one frame."""
         with self.lock:
             if self._robots_moving:
                 self._robots_dirty = True  # a world that got no command this frame stops
-            super().step_frame()  # the positions cache is keyed by the frame it read
+            super().step_frame()  # the frame reads are keyed by the frame they read
 
     @property
     def force_twin(self) -> ClothWorld:
@@ -222,11 +236,11 @@ class WorldView:
 
     def positions(self) -> np.ndarray:
         """``(N, 3)`` positions of this world's cloth [m] (a copy)."""
-        return self.batch.positions()[self._slice]
+        return self.batch.frame_read("positions")[self._slice].copy()
 
     def velocities(self) -> np.ndarray:
         """``(N, 3)`` velocities of this world's cloth [m/s] (a copy)."""
-        return self.batch.velocities()[self._slice]
+        return self.batch.frame_read("velocities")[self._slice].copy()
 
     def kinetic_energy(self, velocities: np.ndarray | None = None) -> float:
         """Kinetic energy of this world's cloth [J]."""

@@ -450,7 +450,8 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
             How trials are run is not part of the run: a run resumes under any executor.
         address: The Ray cluster (``auto`` or ``HOST:PORT``), only with ``ray``.
         batch: Trials run at once as worlds of one model, in lockstep
-            (:mod:`clothlab.protocols.batched`); with the local executor and one worker.
+            (:mod:`clothlab.protocols.batched`); with several workers or Ray, each job is one
+            such group, and the groups run at once.
         device: Warp device of batched worlds (default: the scene's, ``cpu``).
         only: Run only these trials (1-based) of the ``cfg.trials``, so one run can be shared
             between machines; the others are left for another call to fill. The sheet covers
@@ -465,9 +466,6 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
     out = Path(out)
     pool = get_executor(executor, cfg.workers, address)  # refuse bad settings before writing
     require_positive("batch", batch)
-    if batch > 1 and (executor != "local" or cfg.workers > 1):
-        raise ConfigError("batched trials (batch > 1) run in this process: use the local "
-                          "executor with one worker")  # fmt: skip
     if device is not None and batch == 1:
         raise ConfigError("a device is for batched trials (batch > 1)")
     wanted = _wanted_trials(cfg.trials, only)
@@ -512,7 +510,8 @@ def _run_subtask(cfg: RunCfg, out: Path, overwrite: bool, progress, pool, execut
             if progress:
                 progress(done, cfg.trials)
 
-        run_batched(cfg, out, todo, batch, device, on_done=finished)
+        spread = executor != "local" or (cfg.workers > 1 and len(todo) > batch)
+        run_batched(cfg, out, todo, batch, device, on_done=finished, pool=pool if spread else None)
     elif executor == "local" and (cfg.workers == 1 or len(todo) <= 1):
         for k in todo:  # in this process, writing straight into the run folder
             run_trial(cfg, k, out)
