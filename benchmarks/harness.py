@@ -4,6 +4,8 @@ Scenarios (each at every chosen resolution preset, in a fresh process so its pea
 own):
 
 - ``towel``            the big towel alone on the table (self-contact always on; trials gate it);
+- ``towel-folded``     the big towel folded in half on the table, self-contact gated as in trials
+  (the two layers touch, so the gate stays open: what a trial's folded phase costs);
 - ``towel-panda``      the same with the towel-folding Panda pair in the model;
 - ``tablecloth-tiago`` the tablecloth with the spreading TIAGo pair;
 - ``tshirt-head``      the T-shirt with the Task 3 head (small), no robots;
@@ -15,10 +17,11 @@ own):
 - ``trial-batch``      N idle towel pg2 trials sequentially and as one batch (``--trial``);
 - ``cli``              ``clothlab --help`` start-up time.
 
-Each cloth scenario lays its cloth flat (start ``ft``), steps frames with everything held still
-for at least ``--seconds`` of wall time, and reports particle-substeps per second, the real-time
-factor and peak memory (host RSS; on CUDA also Warp's memory-pool high-water mark). In the same
-run it times the bare VBD towel of ``../shared/GPU.md`` (:mod:`bare_vbd`) on the same device, and
+Each cloth scenario but ``towel-folded`` lays its cloth flat (start ``ft``), steps frames with
+everything held still for at least ``--seconds`` of wall time, and reports particle-substeps per
+second, the real-time factor and peak memory (host RSS; on CUDA also Warp's memory-pool high-water
+mark). In the same run it times the bare VBD towel of ``../shared/GPU.md`` (:mod:`bare_vbd`) on the
+same device, and
 every scenario's throughput is also given as a ratio to that ceiling.
 
     python benchmarks/harness.py [--device cpu|cuda] [--presets coarse,default] [--trial]
@@ -47,6 +50,7 @@ RESULTS = HERE / "results"
 #: Cloth scenarios: object and robot team (None: no robots).
 CLOTH_SCENARIOS = {
     "towel": ("towel-big", None),
+    "towel-folded": ("towel-big", None),
     "towel-panda": ("towel-big", "panda-pair-wide"),
     "tablecloth-tiago": ("tablecloth", "tiago-pair-spread"),
     "tshirt-head": ("hm-s", None),
@@ -75,6 +79,7 @@ def _scene(name: str, preset: str, device: str, gated: bool = False):
     from clothlab.platform.scene import SceneCfg, SolverCfg
 
     obj, team = CLOTH_SCENARIOS[name]
+    gated = gated or name == "towel-folded"
     if name == "tshirt-head":  # the Task 3 trial's scene (without RunCfg's strategy checks)
         from types import SimpleNamespace
 
@@ -88,7 +93,7 @@ def _scene(name: str, preset: str, device: str, gated: bool = False):
 
 
 def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
-    """Frames of one cloth scenario, the cloth lying flat and everything held still."""
+    """Frames of one cloth scenario, the cloth lying flat (or folded) and everything held still."""
     import numpy as np
 
     from clothlab.cloth.settle import cloth_mesh
@@ -98,7 +103,12 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
     scene = _scene(name, preset, device)
     mesh = cloth_mesh(scene)
     rng = np.random.default_rng(0)
-    if hasattr(mesh, "points"):
+    if name == "towel-folded":
+        from self_contact_detection import _folded
+
+        gap = 2.0 * scene.resolved_material.thickness_m
+        pos = _folded(mesh, scene.table.height_m, gap)[0]
+    elif hasattr(mesh, "points"):
         from clothlab.cloth.garment_start import garment_flat
 
         pos = garment_flat(mesh, scene.table, rng, StartCfg(), scene.resolved_material.thickness_m)
@@ -113,6 +123,7 @@ def cloth_scenario(name: str, preset: str, device: str, seconds: float) -> dict:
         "scenario": name, "preset": preset, "device": device, "particles": world.particle_count,
         "bodies": int(world.model.body_count), "physics_rate_hz": world.clock.physics_rate_hz,
         "iterations": scene.resolution.iterations, "self_contact": scene.solver.self_contact,
+        "gated": scene.solver.self_contact_gated, "self_contact_active": world.self_contact_active,
         "setup_s": setup, **_timed_frames(world, seconds),
         **_memory(device),
     }  # fmt: skip

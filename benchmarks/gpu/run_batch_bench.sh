@@ -3,25 +3,19 @@
 # earlier calls (prepare_trials.sh; the last part, .gpu/t6, travels with this call), then
 #   1. the batched harness rows at each preset in PRESETS (default "default coarse") and the
 #      world counts in WORLDS (default "16,64,256,1024"), the bare-VBD ceilings in the same run;
-#      (SCEN: the scenarios; HARGS: more harness arguments, e.g. --gated);
+#      (SCEN: the scenarios; HARGS: more harness arguments, e.g. --gated; TAG: a file-name suffix);
 #   2. the batched frame kernel by kernel (folded_frame_kernels.py) for each K in KERNELS
 #      (default "flat:256 folded:256": the towel lying flat or folded, 256 worlds, coarse).
 # Results: $OUT/harness-cuda-<preset>.json, $OUT/kernels-<K>.json, $OUT/log.txt.
 set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
-REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
+L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-mkdir -p $HOME/wp && cp .gpu/t6/*.whl .gpu/t6/*.tgz $HOME/wp/ && cd $HOME/wp || exit 1
-cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
-python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
-P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
-tar -C $P -xzf dm_control.tgz && mkdir -p $P/cmeel.prefix && tar -C $P/cmeel.prefix -xzf panda.tgz
-cd $REPO; export PYTHONPATH=$REPO/src:$REPO/benchmarks
-log "installed"; nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a $L
+source benchmarks/gpu/install_stack.sh
 for p in ${PRESETS:-default coarse}; do
   log "harness $p: start"
   timeout ${LIM:-240} python3 benchmarks/harness.py --device cuda --scenarios ${SCEN:-towel-batch,towel-panda-batch} \
-    --presets $p --worlds ${WORLDS:-16,64,256,1024} --seconds 3 ${HARGS:-} --out $OUT/harness-cuda-$p.json 2>&1 \
+    --presets $p --worlds ${WORLDS:-16,64,256,1024} --seconds 3 ${HARGS:-} --out $OUT/harness-cuda-$p${TAG:-}.json 2>&1 \
     | grep -v "^Warp" | tail -14 | tee -a $L
   log "harness $p: exit ${PIPESTATUS[0]}"
 done

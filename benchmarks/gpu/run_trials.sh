@@ -1,30 +1,43 @@
 #!/usr/bin/env bash
 # Whole towel-fold protocol trials as batched worlds on the GPU machine (issue 9): installs the
-# robot stack carried in five earlier calls (prepare_trials.sh) plus .gpu/t6, then times
-# `clothlab protocol run towel --start pg2 --trials N --batch N --device cuda` for each N in NS
-# (default "2 4"), one after another, each under its own time limit. Results: $OUT/bN/ (run
-# folders without videos and recordings), $OUT/log.txt with the wall time of every batch.
+# robot stack (install_stack.sh), then times
+#   clothlab protocol run towel --start pg2 --trials T --batch B --workers W --device cuda
+# for each T:B:W in RUNS (default "2:2:1 4:4:1"), one after another, each under its own time
+# limit (LIM, default 300 s): W groups of B worlds at once, one process each, sharing the card.
+# PYSPY=K samples run K's processes with py-spy (if carried as a wheel) into
+# $OUT/pyspy.raw. TRIAL: the sub-task's arguments (default "towel --start pg2 --preset coarse");
+# DEVICE (default cuda) and SKIP_INSTALL=1 try the script on this machine's CPU.
+# Results: $OUT/rK-score_sheet.json (run K's score sheet), $OUT/log.txt with every run's wall
+# and its trials' outcomes and wall times.
 set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
-REPO=$PWD; L=$OUT/log.txt; t0=$(date +%s)
+L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-mkdir -p $HOME/wp && cp .gpu/t6/*.whl .gpu/t6/*.tgz $HOME/wp/ && cd $HOME/wp || exit 1
-ls | tee -a $L
-cat warp.part.* > warp_lang-1.19.0-py3-none-manylinux_2_28_x86_64.whl && rm warp.part.* || exit 1
-python3 -m pip install -q --no-index --no-deps --no-compile ./*.whl 2>&1 | tail -3 | tee -a $L
-P=$(python3 -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
-tar -C $P -xzf dm_control.tgz && mkdir -p $P/cmeel.prefix && tar -C $P/cmeel.prefix -xzf panda.tgz
-cd $REPO; export PYTHONPATH=$REPO/src
-log "installed"; nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee -a $L
+[ "${SKIP_INSTALL:-0}" = 1 ] || source benchmarks/gpu/install_stack.sh
 python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
-for N in ${NS:-2 4}; do
-  lim=${LIM:-300}
-  log "batch $N: start (limit $lim s)"
+k=0
+for run in ${RUNS:-2:2:1 4:4:1}; do
+  IFS=: read T B W <<< "$run"; k=$((k + 1)); lim=${LIM:-300}
+  log "run $k: $T trials, batch $B, $W workers: start (limit $lim s)"
   s=$(date +%s)
-  timeout $lim python3 -m clothlab.cli.main protocol run towel --start pg2 --trials $N --batch $N \
-    --device cuda --preset coarse --quiet --out /tmp/b$N > /tmp/b$N.log 2>&1
-  rc=$?; log "batch $N: exit $rc, wall $(( $(date +%s) - s )) s"
-  grep -v "^Warp" /tmp/b$N.log | tail -15 | tee -a $L
-  mkdir -p $OUT/b$N && (cd /tmp/b$N && find . -name "*.json" -o -name "*.md" | tar -cf - -T - | tar -C $OUT/b$N -xf -)
+  rm -rf /tmp/r$k
+  timeout $lim python3 -m clothlab.cli.main protocol run ${TRIAL:-towel --start pg2 --preset coarse} \
+    --trials $T --batch $B --workers $W --device ${DEVICE:-cuda} --quiet --out /tmp/r$k > /tmp/r$k.log 2>&1 &
+  pid=$!
+  if [ "${PYSPY:-0}" = $k ] && command -v py-spy > /dev/null; then
+    sleep 5; py-spy record -p $pid --subprocesses -r 20 -d $((lim - 10)) --format raw -o $OUT/pyspy.raw > /dev/null 2>&1 &
+  fi
+  wait $pid; rc=$?
+  log "run $k: exit $rc, wall $(( $(date +%s) - s )) s"
+  grep -v "^Warp" /tmp/r$k.log | tail -6 | tee -a $L
+  python3 - /tmp/r$k <<'PY' 2>&1 | tee -a $L
+import json, sys, pathlib
+rs = [json.loads(p.read_text()) for p in sorted(pathlib.Path(sys.argv[1]).glob("trials/*/result.json"))]
+print(f"  {len(rs)} trials finished; wall times [s]: {[round(r['wall_time_s']) for r in rs]}")
+for r in rs:
+    s = r["segments"]
+    print("  trial", r["trial"], [g["phases"] for g in s], [g["measurements"].get("area_after_m2") for g in s])
+PY
+  cp /tmp/r$k/score_sheet.json $OUT/r$k-score_sheet.json 2>/dev/null
 done
 log "done"
