@@ -21,8 +21,7 @@ Each cloth scenario but ``towel-folded`` lays its cloth flat (start ``ft``), ste
 everything held still for at least ``--seconds`` of wall time, and reports particle-substeps per
 second, the real-time factor and peak memory (host RSS; on CUDA also Warp's memory-pool high-water
 mark). In the same run it times the bare VBD towel of ``../shared/GPU.md`` (:mod:`bare_vbd`) on the
-same device, and
-every scenario's throughput is also given as a ratio to that ceiling.
+same device, and every scenario's throughput is also given as a ratio to that ceiling.
 
     python benchmarks/harness.py [--device cpu|cuda] [--presets coarse,default] [--trial]
 
