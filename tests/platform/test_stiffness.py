@@ -9,7 +9,12 @@ from clothlab.cloth.settle import cloth_mesh
 from clothlab.platform.elastic64 import Elastic64
 from clothlab.platform.equilibrium import EquilibriumSolver
 from clothlab.platform.scene import SceneCfg
-from clothlab.platform.stiffness import StiffnessFD, coupling_graph, distance2_colouring
+from clothlab.platform.stiffness import (
+    StiffnessFD,
+    _project_blocks,
+    coupling_graph,
+    distance2_colouring,
+)
 from clothlab.platform.world import ClothWorld
 
 
@@ -72,3 +77,36 @@ def test_bending_blocks_match_the_float64_bending_hessian(crumpled):
     assert scale > 0.0 and used.sum() == len(reference) > 10  # bent: the blocks are loaded
     assert np.abs(mine[used] - reference).max() < 1e-2 * scale  # float32 differences
     assert not np.abs(mine[~used]).any()  # boundary edges bend nothing
+
+
+def _energy_hessians(cols: np.ndarray) -> np.ndarray:
+    """``(E, 3k, 3k)`` element energy Hessians from columns ``[e, a, b, d, c]``."""
+    n, k = cols.shape[0], cols.shape[1]
+    return -cols.transpose(0, 1, 4, 2, 3).reshape(n, 3 * k, 3 * k).astype(np.float64)
+
+
+def test_projection_is_the_nearest_semidefinite_hessian_of_each_element(crumpled):
+    """Each element's projected Hessian is semi-definite, adds only what the negative
+    eigenvalues took away, and by exactly their size (the nearest semi-definite matrix)."""
+    solver, pos = crumpled
+    stiffness = StiffnessFD(solver.world.model, solver.world.device, 1e-5, 2e-3)
+    stiffness(pos)
+    for out in (stiffness._tri_out, stiffness._edge_out):
+        cols = out.numpy()
+        raw = _energy_hessians(cols)
+        raw = 0.5 * (raw + raw.transpose(0, 2, 1))
+        projected = _energy_hessians(_project_blocks(cols))
+        scale = np.abs(raw).max()
+        lam = np.linalg.eigvalsh(raw)
+        assert (lam[:, 0] < -1e-3 * scale).any()  # some elements are indefinite: a real test
+        assert np.linalg.eigvalsh(projected)[:, 0].min() > -1e-9 * scale
+        added = projected - raw
+        assert np.linalg.eigvalsh(added)[:, 0].min() > -1e-9 * scale  # it only adds stiffness
+        taken = np.sqrt((np.minimum(lam, 0.0) ** 2).sum(axis=1))
+        assert np.allclose(np.linalg.norm(added, axis=(1, 2)), taken, atol=1e-9 * scale)
+
+
+def test_projected_stiffness_is_negative_semidefinite(crumpled):
+    solver, pos = crumpled
+    k = solver.stiffness(pos, projected=True).toarray()
+    assert np.linalg.eigvalsh(0.5 * (k + k.T)).max() < 1e-9 * np.abs(k).max()
