@@ -19,8 +19,8 @@ shows while the run goes on. ``--solve-rate`` sets the episode's solve rate (def
 finish it.
 
 Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--precision float32|float64]
-[--solve-rate HZ] [--trace FILE] [--keep DIR] [--task T --start S --object O --strategy X]
-[--out FILE]``. Writes
+[--solve-rate HZ] [--trace FILE] [--keep DIR] [--task T --start S --object O --strategy X
+[--head sh|bh]] [--out FILE]``. Writes
 ``benchmarks/results/solve_passes-<host>.json`` and prints the counts. The trial is stopped when
 the budget is spent (its output folder is temporary unless kept), so compare runs of the same
 budget.
@@ -47,12 +47,13 @@ class _Budget(Exception):
     """Raised inside the trial when the wall-time budget is spent."""
 
 
-def profiled_trial(task="towel", start="pg2", obj="towel-big", strategy="towel-fold"):
+def profiled_trial(task="towel", start="pg2", obj="towel-big", strategy="towel-fold", head=None):
     """The trial the solver benchmarks run: by default the coarse big towel from pg2, the fold
-    baseline; the tablecloth's is ``("tablecloth", "pg2", "tablecloth", "tablecloth-spread")``."""
+    baseline; the tablecloth's is ``("tablecloth", "pg2", "tablecloth", "tablecloth-spread")``,
+    a dressing one ``("dressing", "pg2", "hm-s", "dressing", "sh")``."""
     from clothlab.protocols.runner import RunCfg
 
-    return RunCfg(task, start, obj, strategy, trials=1, preset="coarse")
+    return RunCfg(task, start, obj, strategy, trials=1, preset="coarse", head=head)
 
 
 def _wrap(
@@ -126,9 +127,10 @@ def run(
     trace: Path | None = None,
     solve_rate_hz: float = 100.0,
     keep: Path | None = None,
-    trial: tuple[str, str, str, str] = ("towel", "pg2", "towel-big", "towel-fold"),
+    trial: tuple = ("towel", "pg2", "towel-big", "towel-fold"),
 ) -> dict:
-    """Run the trial (task, start, object, strategy) for ``seconds`` of wall time; the counts."""
+    """Run the trial (task, start, object, strategy[, head]) for ``seconds`` of wall time; the
+    counts."""
     from clothlab.protocols.runner import run_subtask
 
     counts: collections.Counter = collections.Counter()
@@ -176,13 +178,14 @@ def main() -> None:
     ap.add_argument("--start", default="pg2", help="its start configuration (pg2)")
     ap.add_argument("--object", default="towel-big", help="its cloth (towel-big)")
     ap.add_argument("--strategy", default="towel-fold", help="its strategy (towel-fold)")
+    ap.add_argument("--head", choices=("sh", "bh"), help="Task 3: the head size")
     ap.add_argument("--out", type=Path, help="results file")
     a = ap.parse_args()
     from clothlab.platform.provenance import provenance
 
     if a.solve_rate <= 0:
         ap.error(f"--solve-rate must be positive, got {a.solve_rate}")
-    trial = (a.task, a.start, a.object, a.strategy)
+    trial = (a.task, a.start, a.object, a.strategy, a.head)
     row = run(a.seconds, a.precision, a.trace, a.solve_rate, a.keep, trial)
     row |= {"trial": list(trial), "provenance": provenance()}
     out = a.out or RESULTS / f"solve_passes-{socket.gethostname()}.json"

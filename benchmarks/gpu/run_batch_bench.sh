@@ -11,7 +11,7 @@ set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
 L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-source benchmarks/gpu/install_stack.sh
+source benchmarks/gpu/install_stack.sh || exit 1
 for p in ${PRESETS:-default coarse}; do
   log "harness $p: start"
   timeout ${LIM:-240} python3 benchmarks/harness.py --device cuda --scenarios ${SCEN:-towel-batch,towel-panda-batch} \

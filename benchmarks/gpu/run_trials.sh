@@ -13,21 +13,26 @@ set -u
 export PYTHONUNBUFFERED=1 OMP_NUM_THREADS=1
 L=$OUT/log.txt; t0=$(date +%s)
 log() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a $L; }
-[ "${SKIP_INSTALL:-0}" = 1 ] || source benchmarks/gpu/install_stack.sh
+[ "${SKIP_INSTALL:-0}" = 1 ] || source benchmarks/gpu/install_stack.sh || exit 1
 python3 -c "import warp, newton, mujoco, mink, pinocchio, ruckig, dm_control.mjcf; from clothlab.robots.assets import robots_dir; print('imports ok', warp.__version__, newton.__version__, robots_dir())" 2>&1 | grep -v "^Warp" | tee -a $L
 k=0
 for run in ${RUNS:-2:2:1 4:4:1}; do
-  IFS=: read T B W <<< "$run"; k=$((k + 1)); lim=${LIM:-300}
+  IFS=: read -r T B W <<< "$run"; k=$((k + 1)); lim=${LIM:-300}
+  if [ -z "${W:-}" ] || [ "${B:-1}" -lt 2 ]; then
+    log "run $k: '$run' is not T:B:W with a batch B of at least 2 (--device needs one): skipped"; continue
+  fi
   log "run $k: $T trials, batch $B, $W workers: start (limit $lim s)"
   s=$(date +%s)
   rm -rf /tmp/r$k
-  timeout $lim python3 -m clothlab.cli.main protocol run ${TRIAL:-towel --start pg2 --preset coarse} \
-    --trials $T --batch $B --workers $W --device ${DEVICE:-cuda} --quiet --out /tmp/r$k > /tmp/r$k.log 2>&1 &
-  pid=$!
+  cmd=(timeout "$lim" python3 -m clothlab.cli.main protocol run ${TRIAL:-towel --start pg2 --preset coarse}
+       --trials "$T" --batch "$B" --workers "$W" --device "${DEVICE:-cuda}" --quiet --out /tmp/r$k)
   if [ "${PYSPY:-0}" = $k ] && command -v py-spy > /dev/null; then
-    sleep 5; py-spy record -p $pid --subprocesses -r 20 -d $((lim - 10)) --format raw -o $OUT/pyspy.raw > /dev/null 2>&1 &
+    # py-spy starts the run itself and follows python3 and its worker processes to the end
+    py-spy record --subprocesses -r 20 --format raw -o "$OUT/pyspy.raw" -- "${cmd[@]}" > /tmp/r$k.log 2>&1
+  else
+    "${cmd[@]}" > /tmp/r$k.log 2>&1
   fi
-  wait $pid; rc=$?
+  rc=$?
   log "run $k: exit $rc, wall $(( $(date +%s) - s )) s"
   grep -v "^Warp" /tmp/r$k.log | tail -6 | tee -a $L
   python3 - /tmp/r$k <<'PY' 2>&1 | tee -a $L

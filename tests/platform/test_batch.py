@@ -141,6 +141,13 @@ def test_the_batch_reads_the_device_once_a_frame_for_all_its_views(monkeypatch):
     assert reads.count("positions") == 2
     assert np.abs(moved - before).max() > 1e-6
     assert np.array_equal(moved, ClothWorld.positions(batch)[mesh.vertex_count :])
+    speeds = views[1].velocities()
+    assert reads.count("velocities") == 2  # the velocities are read again too
+    assert np.abs(speeds).max() > 1e-6  # falling, not the start's rest
+    assert np.array_equal(speeds, ClothWorld.velocities(batch)[mesh.vertex_count :])
+    assert not batch.frame_read("positions").flags.writeable  # shared: the views copy
+    with pytest.raises(ConfigError, match="not one of"):
+        batch.frame_read("forces")
 
 
 def test_robot_commands_reach_only_their_world():

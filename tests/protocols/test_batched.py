@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
+from pathlib import Path
 
 import pytest
 
-from clothlab.errors import ConfigError
+from clothlab.errors import ConfigError, SimulationError
 from clothlab.protocols.runner import RunCfg, run_subtask
 
 #: A batched world's physics differs from its own world's by float32 rounding and VBD's colour
@@ -50,14 +52,23 @@ def test_groups_in_worker_processes_score_as_groups_in_this_process(tmp_path):
         assert _without_wall_times(a) == _without_wall_times(b)  # the same batches, bit for bit
 
 
+class _Unpicklable(Exception):
+    """An error whose constructor differs from its args: pickling it back would fail."""
+
+    def __init__(self, trial: int, why: str):
+        super().__init__(f"trial {trial} {why}")
+
+
 def _fake_group(cfg, out, group, device):
-    """Write a result for each trial but trial 3, which fails (as a trial's error is returned)."""
+    """Write a result for each trial but trial 3, which fails (as a trial's error is returned);
+    only into a folder of the job's own, never the run folder."""
     from clothlab.protocols.runner import trial_dir
 
+    assert (Path(out) / "run.json").exists() is False and "clothlab-group-" in str(out)
     results = []
     for k in group:
         if k == 3:
-            results.append(ConfigError("trial 3 fails"))
+            results.append(_Unpicklable(3, "fails"))
             continue
         trial_dir(out, k).mkdir(parents=True)
         (trial_dir(out, k) / "notes.txt").write_text(f"trial {k} on {device}")
@@ -73,14 +84,52 @@ def test_groups_as_executor_jobs_put_every_finished_trial_in_place(tmp_path, mon
     monkeypatch.setattr(batched, "_run_group", _fake_group)
     cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=5, preset="coarse")
     done = []
-    with pytest.raises(ConfigError, match="trial 3 fails"):  # after every group ran
-        batched.run_batched(cfg, tmp_path, [1, 2, 3, 4, 5], 2, "cpu", done.append,
-                            pool=LocalExecutor(1))  # fmt: skip
+    with pytest.raises(SimulationError, match="trial 3 failed: _Unpicklable: trial 3 fails"):
+        batched.run_batched(
+            cfg, tmp_path, [1, 2, 3, 4, 5], 2, "cpu", done.append, pool=LocalExecutor(1)
+        )  # fmt: skip  (after every group ran)
     assert sorted(done) == [1, 2, 4, 5]
     trials = sorted(p.name for p in (tmp_path / "trials").iterdir())
     assert trials == ["trial_01", "trial_02", "trial_04", "trial_05"]
     assert (tmp_path / "trials/trial_04/notes.txt").read_text() == "trial 4 on cpu"
     assert json.loads((tmp_path / "trials/trial_05/result.json").read_text()) == {"trial": 5}
+
+
+def test_a_group_job_sends_a_failed_trial_back_as_text_with_its_traceback(monkeypatch):
+    """Its exception might not survive pickling back to the driver; its description does."""
+    import pickle
+
+    from clothlab.protocols import batched
+
+    monkeypatch.setattr(batched, "_run_group", _fake_group)
+    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=4)
+    packed, error = pickle.loads(pickle.dumps(batched.run_group_packed(cfg, "cpu", (3, 4))))
+    assert sorted(packed) == [4] and packed[4]["notes.txt"] == b"trial 4 on cpu"
+    assert error.startswith("trial 3 failed: _Unpicklable: trial 3 fails")
+    with pytest.raises(TypeError):  # what the exception itself would have done
+        pickle.loads(pickle.dumps(_Unpicklable(3, "fails")))
+
+
+@pytest.mark.parametrize(
+    ("workers", "executor", "trials", "spread"),
+    [(2, "local", 4, True), (2, "local", 2, False), (1, "local", 4, False), (1, "ray", 2, True)],
+)
+def test_groups_spread_over_the_executor_only_when_there_are_several(
+    tmp_path, monkeypatch, workers, executor, trials, spread
+):
+    """--batch 2: with several workers and more trials than a group, or on Ray, each group is
+    a job; otherwise the groups run here, one after another."""
+    from clothlab.platform import executors
+    from clothlab.protocols import batched
+
+    seen = []
+    monkeypatch.setattr(batched, "run_batched", lambda cfg, out, todo, batch, device, on_done,
+                        pool: seen.append((list(todo), pool is not None)))  # fmt: skip
+    monkeypatch.setattr(executors, "get_executor", lambda *a, **k: object())
+    cfg = RunCfg("towel", "pg2", "towel-small", "idle", trials=trials, workers=workers)
+    with contextlib.suppress(Exception):  # the report finds no trials: only the call counts
+        run_subtask(cfg, tmp_path / "r", batch=2, executor=executor)
+    assert seen == [(list(range(1, trials + 1)), spread)]
 
 
 def test_batch_settings_are_checked_before_anything_is_written(tmp_path):

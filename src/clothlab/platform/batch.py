@@ -115,11 +115,15 @@ class ClothBatch(ClothWorld):
         Every world's driver reads its own slice of it: one read a frame for the batch, not one
         a world (which grows as the square of the worlds). Not to be modified (views copy).
         """
+        readers = {"positions": ClothWorld.positions, "velocities": ClothWorld.velocities}
+        if name not in readers:
+            raise ConfigError(f"frame_read: {name!r} is not one of {', '.join(readers)}")
         with self.lock:
             kept = self._frame_reads.get(name)
             if kept is None or kept[0] != self.frame:
-                read = ClothWorld.positions if name == "positions" else ClothWorld.velocities
-                kept = self._frame_reads[name] = (self.frame, read(self))
+                data = readers[name](self)
+                data.setflags(write=False)  # shared by every view: they copy their slices
+                kept = self._frame_reads[name] = (self.frame, data)
             return kept[1]
 
     def positions(self) -> np.ndarray:
@@ -135,7 +139,10 @@ class ClothBatch(ClothWorld):
         with self.lock:
             if self._robots_moving:
                 self._robots_dirty = True  # a world that got no command this frame stops
-            super().step_frame()  # the frame reads are keyed by the frame they read
+            try:
+                super().step_frame()  # the frame reads are keyed by the frame they read
+            finally:  # a step that raised half-way has moved the state but not the frame
+                self._frame_reads.clear()
 
     @property
     def force_twin(self) -> ClothWorld:

@@ -30,8 +30,10 @@ __all__ = ["EXECUTORS", "Executor", "LocalExecutor", "RayExecutor", "check_addre
 
 _ADDRESS = re.compile(r"[A-Za-z0-9.\-\[\]:]+:[0-9]{1,5}")
 # Ray's defaults, made quiet and offline: no usage-stats report (the machines here have no
-# network), no accelerator-override warning (clothlab's Ray tasks use no GPU), repeated worker
-# log lines folded into one.
+# network), repeated worker log lines folded into one, and CUDA_VISIBLE_DEVICES left as it is
+# for tasks that reserve no GPU (clothlab's reserve one CPU each): a batched group with
+# --device cuda reaches the node's card(s) through Warp, so with the override on (1) it would
+# find none (docs/scaling.md).
 _RAY_ENV = {
     "RAY_USAGE_STATS_ENABLED": "0",
     "RAY_ACCEL_ENV_VAR_OVERRIDE_ON_ZERO": "0",

@@ -50,15 +50,22 @@ def _run_group(cfg, out: Path, group: Sequence[int], device: str | None) -> list
     return run_lockstep(worlds, [partial(_drive, cfg, p, out) for p in preps])
 
 
-def run_group_packed(
-    cfg, device: str | None, group: Sequence[int]
-) -> tuple[dict, Exception | None]:
+def _described(trial: int, error: Exception) -> str:
+    """A failed trial's error as text: its number, type, message and traceback."""
+    import traceback
+
+    trace = "".join(traceback.format_exception(error)).rstrip()
+    return f"trial {trial} failed: {type(error).__name__}: {error}\n{trace}"
+
+
+def run_group_packed(cfg, device: str | None, group: Sequence[int]) -> tuple[dict, str | None]:
     """Run one group in a temporary folder (an executor's job); its trials' folders, packed.
 
     Returns:
         ``{trial: {relative path: bytes}}`` for every trial that finished, and the first error
-        of one that did not (or ``None``); :func:`~clothlab.protocols.runner.unpack_trial`
-        writes each folder.
+        of one that did not, as text with its traceback (or ``None``): any exception can be
+        described, not every one survives the trip back to the driver (pickling);
+        :func:`~clothlab.protocols.runner.unpack_trial` writes each folder.
     """
     import tempfile
 
@@ -68,7 +75,8 @@ def run_group_packed(
     with tempfile.TemporaryDirectory(prefix="clothlab-group-") as tmp:
         results = _run_group(cfg, Path(tmp), group, device)
         done = [k for k, r in zip(group, results, strict=True) if not isinstance(r, Exception)]
-        errors = [r for r in results if isinstance(r, Exception)]
+        errors = [_described(k, r) for k, r in zip(group, results, strict=True)
+                  if isinstance(r, Exception)]  # fmt: skip
         packed = {k: pack_folder(trial_dir(Path(tmp), k)) for k in done}
     return packed, (errors[0] if errors else None)
 
@@ -88,7 +96,10 @@ def run_batched(cfg, out: Path, trials: Sequence[int], batch: int, device: str |
             at once; ``None``: one group after another in this process, writing into ``out``.
 
     Raises:
-        ClothlabError: The first error of a trial that failed (after its group finished).
+        Exception: In this process, the first error of a trial that failed, as it was raised
+            (after its group finished).
+        SimulationError: With a pool, the first trial that failed, its error and traceback in
+            the message (after every group ran; the finished trials are in place).
     """
     groups = [tuple(trials[g : g + batch]) for g in range(0, len(trials), batch)]
     first_error = None
@@ -107,7 +118,13 @@ def run_batched(cfg, out: Path, trials: Sequence[int], batch: int, device: str |
             for _, (packed, error) in pool.map_unordered(
                 partial(run_group_packed, cfg, device), groups
             ):
-                first_error = first_error or error
+                if error is not None and first_error is None:
+                    from clothlab.errors import SimulationError
+
+                    first_error = SimulationError(
+                        f"{error}\n(in a worker; the run's finished trials are kept: run it "
+                        "again to retry the others)"
+                    )
                 for k, files in sorted(packed.items()):
                     unpack_trial(out, k, files)
                     if on_done:

@@ -446,7 +446,8 @@ def run_subtask(cfg: RunCfg, out: Path, overwrite: bool = False,
         overwrite: Discard the trials already in ``out``.
         progress: Called with ``(finished trials, trials)`` after each trial.
         executor: ``local`` (this process, or ``cfg.workers`` processes) or ``ray`` (one Ray
-            task per trial; ``cfg.workers`` CPUs of a local instance unless ``address``).
+            task per trial, or per group with ``batch``; ``cfg.workers`` CPUs of a local
+            instance unless ``address``).
             How trials are run is not part of the run: a run resumes under any executor.
         address: The Ray cluster (``auto`` or ``HOST:PORT``), only with ``ray``.
         batch: Trials run at once as worlds of one model, in lockstep
