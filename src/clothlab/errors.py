@@ -35,6 +35,9 @@ class UnknownNameError(ConfigError, KeyError):
     def __str__(self) -> str:  # KeyError would otherwise quote the message
         return str(self.args[0])
 
+    def __reduce__(self):  # pickled with its own arguments: it crosses to and from workers
+        return type(self), (self.kind, self.name, self.choices)
+
 
 class SimulationError(ClothlabError, RuntimeError):
     """The simulation reached a state it cannot continue from (see the watchdog)."""
