@@ -108,7 +108,7 @@ def _wrap(
             trace.flush()
         return result
 
-    def cfg_with_precision(world):
+    def cfg_with_precision(world, *_):
         return dataclasses.replace(cfg_for(world), precision=precision)
 
     def init_at_rate(self, *args, **kwargs):

@@ -73,3 +73,25 @@ def test_protocol_run_dressing_refuses_bad_heads_and_shirts(tmp_path, capsys):
     with pytest.raises((SystemExit, argparse.ArgumentError), match=r"pedestals|2"):
         main([*base, "--head", "sh", "--layout", "floor"])  # argparse's choices
     assert not any(tmp_path.iterdir())  # nothing written
+
+
+def test_protocol_run_takes_the_force_precision(tmp_path, capsys, monkeypatch):
+    from clothlab.protocols import runner
+
+    base = ["protocol", "run", "towel", "--start", "pg2", "--object", "towel-small",
+            "--strategy", "idle", "--trials", "1", "--quiet", "--out", str(tmp_path)]  # fmt: skip
+    with pytest.raises(SystemExit) as bad:
+        main([*base, "--force-precision", "float16"])
+    assert bad.value.code == 2 and "float32" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+    class Ran(Exception):
+        """Stands in for the run: only its settings matter here."""
+
+    def run_subtask(cfg, *args, **kwargs):
+        raise Ran(cfg.force_precision)
+
+    monkeypatch.setattr(runner, "run_subtask", run_subtask)
+    for extra, precision in ((["--force-precision", "float64"], "float64"), ([], "float32")):
+        with pytest.raises(Ran, match=precision):
+            main([*base, *extra])

@@ -282,3 +282,44 @@ def test_only_refuses_trials_outside_the_run(only, tmp_path):
     with pytest.raises(ConfigError, match="not among the run's trials 1…3"):
         run_subtask(_cfg(3), tmp_path, only=only)
     assert not (tmp_path / "run.json").exists()  # refused before anything is written
+
+
+def test_the_force_precision_is_checked_and_part_of_the_run(tmp_path):
+    """A run from before the setting resumes on the float32 path it ran on, and only there."""
+    import json
+
+    from clothlab.protocols.runner import FORCE_PRECISIONS, _check_run_file
+
+    with pytest.raises(ConfigError, match="float32, float64"):
+        RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
+               force_precision="float16")  # fmt: skip
+    cfg = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle")
+    assert cfg.force_precision == "float32" and FORCE_PRECISIONS == ("float32", "float64")
+    old = {k: v for k, v in cfg.to_dict().items() if k != "force_precision"}
+    (tmp_path / "run.json").write_text(json.dumps({"config": old}))
+    _check_run_file(tmp_path, cfg, overwrite=False)  # resumes: no error
+    with pytest.raises(ConfigError, match="another config"):
+        _check_run_file(tmp_path, dataclasses.replace(cfg, force_precision="float64"), False)
+
+
+def test_a_trial_episode_solves_forces_on_the_runs_path(monkeypatch, tmp_path):
+    from clothlab.protocols import runner, setup
+
+    class Built(BaseException):
+        """Raised once the episode is built: the rest of the trial is not needed."""
+
+    seen = []
+    real = setup.trial_episode
+
+    def spy(*args, **kwargs):
+        ep, _ = real(*args, **kwargs)
+        seen.append(ep.equilibrium.cfg.precision)
+        raise Built
+
+    monkeypatch.setattr(setup, "trial_episode", spy)
+    for precision in ("float64", "float32"):
+        cfg = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
+                     trials=1, force_precision=precision)  # fmt: skip
+        with pytest.raises(Built):
+            runner.run_trial(cfg, 1, tmp_path / precision)
+    assert seen == ["float64", "float32"]

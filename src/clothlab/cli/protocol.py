@@ -70,6 +70,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     )  # fmt: skip
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
     run.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
+    run.add_argument(
+        "--force-precision", choices=("float32", "float64"), default="float32",
+        help="the force solves' path (part of the run): float32 (default) or float64, exact "
+        "element Hessians; on cloth against a head more solves converge, so more readings are "
+        "valid (measured: 40 %% of a dressing trial's MAN samples against 10 %%), for about "
+        "40 %% more wall time (docs/forces.md)",
+    )  # fmt: skip
     run.add_argument("--out", required=True, metavar="DIR", help="run folder")
     run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -178,6 +185,7 @@ def run_run(args: argparse.Namespace) -> int:
         preset=args.preset, seed=args.seed, workers=args.workers, head=args.head,
         tshirt_measures=measures, snapshot_every_s=args.snapshot_every,
         collar_stretch_n_m=args.collar_stretch, layout=args.layout,
+        force_precision=args.force_precision,
     )  # fmt: skip
     bar = None
     if not args.quiet:

@@ -48,6 +48,14 @@ fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
 RESULT_FILE = "result.json"
 
 
+FORCE_PRECISIONS = ("float32", "float64")
+"""The force solve's paths a run can use (:attr:`RunCfg.force_precision`)."""
+
+#: Config keys added since runs were first written, with the value an older ``run.json``
+#: without them was run with: such a run resumes under that value only.
+_ADDED_KEYS = {"force_precision": "float32"}
+
+
 @dataclass(frozen=True)
 class RunCfg:
     """One sub-task's run."""
@@ -87,6 +95,10 @@ class RunCfg:
     """Time between the cloth snapshots each trial's recording stores besides those at the
     phase boundaries (:class:`~clothlab.protocols.media.SnapshotRecorder`); 0: none (not part
     of the run's identity: it changes no result) [s]."""
+    force_precision: str = "float32"
+    """The wrist and head force solves' path (:class:`~clothlab.platform.equilibrium.
+    EquilibriumCfg`): ``float32`` (the default) or ``float64`` (exact element Hessians; more of
+    the solves converge, so more readings are valid, for more wall time: docs/forces.md)."""
 
     def __post_init__(self) -> None:
         from clothlab.cloth.catalog import resolve_cloth
@@ -126,6 +138,11 @@ class RunCfg:
                 f"strategy {self.strategy!r} does not attempt {self.task} {self.start}; it "
                 f"attempts {', '.join(strategy.supports[self.task])} (the sheet leaves the "
                 "others blank, as the paper's 'np')"
+            )
+        if self.force_precision not in FORCE_PRECISIONS:
+            raise ConfigError(
+                f"force_precision must be one of {', '.join(FORCE_PRECISIONS)}, got "
+                f"{self.force_precision!r}"
             )
         require_positive("trials", self.trials)
         require_positive("workers", self.workers)
@@ -264,7 +281,9 @@ def run_prepared(cfg: RunCfg, prep: PreparedTrial, world, out: Path) -> dict[str
     # the task's pinch, whatever the strategy's setup says
     setup = dataclasses.replace(setup or TrialSetupCfg(), patch_pinch=patch_pinch(cfg.task))
     rng = np.random.default_rng(seed)
-    ep, grasped = trial_episode(world, prep.positions, prep.corners, cfg.start, rng, setup)
+    ep, grasped = trial_episode(
+        world, prep.positions, prep.corners, cfg.start, rng, setup, cfg.force_precision
+    )
     w = ep.world
     t_start = w.time_s
     video = VideoRecorder(cfg.video_every_s)
@@ -380,7 +399,10 @@ def config_differences(old: dict[str, Any], now: dict[str, Any]) -> list[tuple[s
     Keys added to the config since ``old`` was written (Task 3's) read there as their defaults.
     """
     now = {k: v for k, v in now.items() if k not in _NOT_IDENTITY}
-    same = {k: old.get(k, v if k in ("head", "tshirt_measures") else None) for k, v in now.items()}
+    same = {
+        k: old.get(k, _ADDED_KEYS.get(k, v if k in ("head", "tshirt_measures") else None))
+        for k, v in now.items()
+    }
     return [(k, same[k], now[k]) for k in now if same[k] != now[k]]
 
 

@@ -183,8 +183,10 @@ def trial_start(scene, start: str, seed: int, cfg=None):
 
 
 def trial_episode(world, pos: np.ndarray, corners, start: str, rng: np.random.Generator,
-                  cfg=None):  # fmt: skip
+                  cfg=None, force_precision: str = "float32"):  # fmt: skip
     """The episode on ``world`` (a ``ClothWorld`` or a batch's view) holding ``corners``.
+
+    Its force solves take the ``force_precision`` path (``float32`` or ``float64``).
 
     Returns:
         ``(episode, grasped)`` as :func:`build_trial`.
@@ -214,7 +216,7 @@ def trial_episode(world, pos: np.ndarray, corners, start: str, rng: np.random.Ge
         if not result.converged:
             raise ClothlabError(f"the team cannot reach the {start} hold: {result.unreachable}")
         motion.qpos = result.q.copy()
-    ep = Episode(world, motion, rng, patch=cfg.patch_pinch)
+    ep = Episode(world, motion, rng, patch=cfg.patch_pinch, force_precision=force_precision)
     if grasped:
         for m in grasped:
             if not ep.close(m):

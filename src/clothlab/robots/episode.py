@@ -43,8 +43,8 @@ def _fixed_base_dynamics(world) -> dict:
     return out
 
 
-def equilibrium_cfg_for(world) -> EquilibriumCfg:
-    """The force solve's settings for the world's cloth.
+def equilibrium_cfg_for(world, precision: str = "float32") -> EquilibriumCfg:
+    """The force solve's settings for the world's cloth, on the ``precision`` path.
 
     A limp garment (jersey: a tenth of a towel's bending stiffness, two layers) needs a longer
     cold solve (measured: 60 Newton iterations for a held T-shirt, 6 warm after it), and its
@@ -54,8 +54,8 @@ def equilibrium_cfg_for(world) -> EquilibriumCfg:
     force the paper reports); every other cloth at the default 1 %.
     """
     if hasattr(world.mesh, "points"):
-        return EquilibriumCfg(iterations=128, balance_tolerance=0.04)
-    return EquilibriumCfg()
+        return EquilibriumCfg(iterations=128, balance_tolerance=0.04, precision=precision)
+    return EquilibriumCfg(precision=precision)
 
 
 class Episode:
@@ -74,6 +74,8 @@ class Episode:
             Default: :data:`clothlab.robots.solve_schedule.BACKOFF_MAX_S`.
         patch: ``GraspCfg.patch`` for every hand's pinch, on each robot's pads
             (:class:`~clothlab.platform.hands.Hand`); None: the pads' default (off).
+        force_precision: The force solve's path, ``float32`` (the default) or ``float64``
+            (exact element Hessians; :class:`~clothlab.platform.equilibrium.EquilibriumCfg`).
     """
 
     def __init__(
@@ -86,6 +88,7 @@ class Episode:
         joint_torque: JointTorqueCfg | None = None,
         backoff_max_s: float | None = None,
         patch: bool | None = None,
+        force_precision: str = "float32",
     ):
         self.world, self.motion = world, motion
         self.schedule = SolveSchedule.from_rates(
@@ -95,7 +98,7 @@ class Episode:
         )
         self.hands = {p: Hand(world, p, patch=patch) for p in world.robots}
         self.sensors = {p: SensorFT(sensor or SensorFTCfg(), rng) for p in world.robots}
-        self.equilibrium = EquilibriumSolver(world, equilibrium_cfg_for(world))
+        self.equilibrium = EquilibriumSolver(world, equilibrium_cfg_for(world, force_precision))
         self.rec = Recording()
         self.last_eq = None
         self._v_before = None  # cloth velocities before the last frame's step
