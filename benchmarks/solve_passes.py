@@ -16,7 +16,8 @@ its wall time, whether it converged, its friction passes and Newton steps, and t
 against the weight, and how far the equilibrium lies from the simulated cloth — so a slow phase
 shows while the run goes on. ``--solve-rate`` sets the episode's solve rate (default 100 Hz);
 ``--keep DIR`` keeps the trial's output (score sheet, recording), for a budget long enough to
-finish it.
+finish it. With a trace, the results also count the solves by what the cloth touched (the
+hands only, also the head, also the table or support: ``by_contacts``).
 
 Usage: ``python benchmarks/solve_passes.py [--seconds 150] [--precision float32|float64]
 [--solve-rate HZ] [--trace FILE] [--keep DIR] [--task T --start S --object O --strategy X
@@ -164,6 +165,24 @@ def run(
     }
 
 
+def by_contacts(trace: Path) -> dict:
+    """A trace's solves by what the cloth touched: the hands only, also the head, also the
+    table or support; for each, how many converged and their mean wall time."""
+    rows = [json.loads(line) for line in trace.read_text().splitlines() if line.strip()]
+    out: dict = {}
+    for r in rows:
+        kind = ("support" if "support" in r["groups"] else "head" if "head" in r["groups"]
+                else "hands only")  # fmt: skip
+        k = out.setdefault(kind, {"solves": 0, "converged": 0, "wall_s": 0.0, "from_s": None})
+        k["solves"] += 1
+        k["converged"] += int(r["converged"])
+        k["wall_s"] += r["wall_s"]
+        k["from_s"] = r["t_sim_s"] if k["from_s"] is None else k["from_s"]
+    for k in out.values():
+        k["wall_s_mean"] = k.pop("wall_s") / k["solves"]
+    return out
+
+
 def main() -> None:
     """Parse, run, write the JSON, print."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -188,12 +207,17 @@ def main() -> None:
     trial = (a.task, a.start, a.object, a.strategy, a.head)
     row = run(a.seconds, a.precision, a.trace, a.solve_rate, a.keep, trial)
     row |= {"trial": list(trial), "provenance": provenance()}
+    if a.trace:
+        row["by_contacts"] = by_contacts(a.trace)
     out = a.out or RESULTS / f"solve_passes-{socket.gethostname()}.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(row, indent=2) + "\n")
     print(f"{row['passes']} passes in {row['wall_s']:.0f} s: {row['passes_at_cap']} at the step "
           f"cap, {row['passes_closed']} closed; {row['steps_per_pass_mean']:.1f} steps and "
           f"{row['pass_wall_s_mean'] * 1e3:.0f} ms per pass; steps: {row['steps']}")  # fmt: skip
+    for kind, k in row.get("by_contacts", {}).items():
+        print(f"  {kind} (from {k['from_s']:.1f} s): {k['converged']} of {k['solves']} solves "
+              f"converged, {k['wall_s_mean']:.2f} s each")  # fmt: skip
     print(f"wrote {out}")
 
 
