@@ -74,8 +74,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--force-precision", choices=("float32", "float64"), default="float32",
         help="the force solves' path (part of the run): float32 (default) or float64, exact "
         "element Hessians; on cloth against a head more solves converge, so more readings are "
-        "valid (measured: 40 %% of a dressing trial's MAN samples against 10 %%), for about "
-        "40 %% more wall time (docs/forces.md)",
+        "valid (measured on two dressing trials: 39-40 %% of the MAN samples against "
+        "10-12 %%), for 40-50 %% more wall time (docs/forces.md)",
     )  # fmt: skip
     run.add_argument("--out", required=True, metavar="DIR", help="run folder")
     run.add_argument("--overwrite", action="store_true", help="discard trials already in DIR")
