@@ -80,9 +80,8 @@ def test_protocol_run_takes_the_force_precision(tmp_path, capsys, monkeypatch):
 
     base = ["protocol", "run", "towel", "--start", "pg2", "--object", "towel-small",
             "--strategy", "idle", "--trials", "1", "--quiet", "--out", str(tmp_path)]  # fmt: skip
-    with pytest.raises(SystemExit) as bad:
-        main([*base, "--force-precision", "float16"])
-    assert bad.value.code == 2 and "float32" in capsys.readouterr().err
+    assert main([*base, "--force-precision", "float16"]) == 2
+    assert "one of float32, float64, got 'float16'" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())
 
     class Ran(Exception):

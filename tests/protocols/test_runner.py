@@ -288,13 +288,14 @@ def test_the_force_precision_is_checked_and_part_of_the_run(tmp_path):
     """A run from before the setting resumes on the float32 path it ran on, and only there."""
     import json
 
-    from clothlab.protocols.runner import FORCE_PRECISIONS, _check_run_file
+    from clothlab.platform.equilibrium import PRECISIONS
+    from clothlab.protocols.runner import _check_run_file
 
     with pytest.raises(ConfigError, match="float32, float64"):
         RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle",
                force_precision="float16")  # fmt: skip
     cfg = RunCfg(task="towel", start="pg2", object_name="towel-small", strategy="idle")
-    assert cfg.force_precision == "float32" and FORCE_PRECISIONS == ("float32", "float64")
+    assert cfg.force_precision == "float32" and PRECISIONS == ("float32", "float64")
     old = {k: v for k, v in cfg.to_dict().items() if k != "force_precision"}
     (tmp_path / "run.json").write_text(json.dumps({"config": old}))
     _check_run_file(tmp_path, cfg, overwrite=False)  # resumes: no error

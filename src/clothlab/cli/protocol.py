@@ -71,7 +71,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--preset", default="coarse", help="cloth resolution (default: coarse)")
     run.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
     run.add_argument(
-        "--force-precision", choices=("float32", "float64"), default="float32",
+        "--force-precision", default="float32", metavar="float32|float64",
         help="the force solves' path (part of the run): float32 (default) or float64, exact "
         "element Hessians; on cloth against a head more solves converge, so more readings are "
         "valid (measured on two dressing trials: 39-40 %% of the MAN samples against "

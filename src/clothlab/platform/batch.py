@@ -36,6 +36,10 @@ from clothlab.platform.world import ClothWorld, find_member
 __all__ = ["ClothBatch", "Lockstep", "WorldView"]
 
 
+_FRAME_READS = ("positions", "velocities")
+"""What :meth:`ClothBatch.frame_read` reads: :class:`ClothWorld`'s reads of the whole batch."""
+
+
 class ClothBatch(ClothWorld):
     """``worlds`` copies of a scene in one Newton model.
 
@@ -115,13 +119,12 @@ class ClothBatch(ClothWorld):
         Every world's driver reads its own slice of it: one read a frame for the batch, not one
         a world (which grows as the square of the worlds). Not to be modified (views copy).
         """
-        readers = {"positions": ClothWorld.positions, "velocities": ClothWorld.velocities}
-        if name not in readers:
-            raise ConfigError(f"frame_read: {name!r} is not one of {', '.join(readers)}")
+        if name not in _FRAME_READS:
+            raise ConfigError(f"frame_read: {name!r} is not one of {', '.join(_FRAME_READS)}")
         with self.lock:
             kept = self._frame_reads.get(name)
             if kept is None or kept[0] != self.frame:
-                data = readers[name](self)
+                data = getattr(ClothWorld, name)(self)
                 data.setflags(write=False)  # shared by every view: they copy their slices
                 kept = self._frame_reads[name] = (self.frame, data)
             return kept[1]

@@ -34,6 +34,9 @@ from clothlab.platform.springs import SpringSet
 from clothlab.platform.stiffness import StiffnessFD
 from clothlab.validate import require_positive, require_range
 
+PRECISIONS = ("float32", "float64")
+"""The solve's paths (:attr:`EquilibriumCfg.precision`)."""
+
 wp, _newton = import_newton()
 from newton._src.solvers.vbd.particle_vbd_kernels import (  # noqa: E402
     MeshAdjacencyData,
@@ -149,9 +152,10 @@ class EquilibriumCfg:
         require_positive("support distance", self.support_distance_m)
         if self.max_displacement_m is not None:
             require_positive("max displacement", self.max_displacement_m, "m")
-        if self.precision not in ("float32", "float64"):
+        if self.precision not in PRECISIONS:
             raise ConfigError(
-                f"equilibrium precision must be 'float32' or 'float64', got {self.precision!r}"
+                f"equilibrium precision must be one of {', '.join(PRECISIONS)}, got "
+                f"{self.precision!r}"
             )
 
 

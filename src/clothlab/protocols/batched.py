@@ -112,6 +112,7 @@ def run_batched(cfg, out: Path, trials: Sequence[int], batch: int, device: str |
                 elif on_done:
                     on_done(k)
     else:
+        from clothlab.errors import SimulationError
         from clothlab.protocols.runner import unpack_trial
 
         with pool:
@@ -119,8 +120,6 @@ def run_batched(cfg, out: Path, trials: Sequence[int], batch: int, device: str |
                 partial(run_group_packed, cfg, device), groups
             ):
                 if error is not None and first_error is None:
-                    from clothlab.errors import SimulationError
-
                     first_error = SimulationError(
                         f"{error}\n(in a worker; the run's finished trials are kept: run it "
                         "again to retry the others)"

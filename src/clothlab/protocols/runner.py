@@ -48,9 +48,6 @@ fifth of the body jersey's (docs/tshirt.md, "Rib collar") [N/m]."""
 RESULT_FILE = "result.json"
 
 
-FORCE_PRECISIONS = ("float32", "float64")
-"""The force solve's paths a run can use (:attr:`RunCfg.force_precision`)."""
-
 #: Config keys added since runs were first written, with the value an older ``run.json``
 #: without them was run with: such a run resumes under that value only.
 _ADDED_KEYS = {"force_precision": "float32"}
@@ -139,9 +136,11 @@ class RunCfg:
                 f"attempts {', '.join(strategy.supports[self.task])} (the sheet leaves the "
                 "others blank, as the paper's 'np')"
             )
-        if self.force_precision not in FORCE_PRECISIONS:
+        from clothlab.platform.equilibrium import PRECISIONS
+
+        if self.force_precision not in PRECISIONS:
             raise ConfigError(
-                f"force_precision must be one of {', '.join(FORCE_PRECISIONS)}, got "
+                f"force_precision must be one of {', '.join(PRECISIONS)}, got "
                 f"{self.force_precision!r}"
             )
         require_positive("trials", self.trials)
